@@ -1,0 +1,109 @@
+# pmopt -- build, test, bench, run.  Objects under $(BUILD); nothing is built
+# into the source tree.  Every target first runs 'deps', which installs the
+# Debian packages that are missing (apt-get update first) and does nothing
+# when all are present.
+
+CC      ?= cc
+BUILD   ?= build
+CFLAGS  ?= -O2 -g
+LDEXTRA ?=
+WARN    := -Wall -Wextra -Werror -pedantic -Wshadow -Wstrict-prototypes \
+           -Wmissing-prototypes -Wwrite-strings -Wvla -Wundef
+INCS    := -I. -Icommon -Iplant -Icontroller -Insga2 -Icodegen -Icli
+ALL_CFLAGS  = -std=c11 $(WARN) $(CFLAGS) -fopenmp $(INCS) -MMD -MP
+CTRL_CFLAGS = -std=c99 $(WARN) $(CFLAGS) -Icontroller -MMD -MP
+SUNLIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+           -lsundials_sunlinsoldense
+LDLIBS  := $(SUNLIBS) -linih -fopenmp -lm
+
+DEB_PKGS := libsundials-dev libinih-dev libcmocka-dev gnuplot-nox gcc-arm-none-eabi \
+            libnewlib-arm-none-eabi
+DEPS_STAMP := build/.deps-ok
+
+COMMON_SRC := $(wildcard common/*.c)
+PLANT_SRC  := $(wildcard plant/*.c)
+CTRL_SRC   := $(wildcard controller/*.c)
+NSGA2_SRC  := $(wildcard nsga2/*.c)
+CG_SRC     := $(wildcard codegen/*.c)
+CLI_SRC    := $(filter-out cli/main.c,$(wildcard cli/*.c))
+TEST_SRC   := $(wildcard tests/test_*.c)
+BENCH_SRC  := $(wildcard bench/bench_*.c)
+
+obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
+LIB_OBJS  := $(call obj,$(COMMON_SRC) $(PLANT_SRC) $(NSGA2_SRC) $(CG_SRC) $(CLI_SRC))
+CTRL_OBJS := $(call obj,$(CTRL_SRC))
+LIBPMOPT  := $(BUILD)/libpmopt.a
+TESTS     := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+BENCHES   := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+PMOPT     := $(BUILD)/pmopt
+
+.SECONDARY:
+.PHONY: all deps test bench run asan clean cross
+
+all: deps $(PMOPT) $(TESTS) $(BENCHES)
+
+# Installs only what is missing; the stamp makes the check free afterwards.
+deps: $(DEPS_STAMP)
+$(DEPS_STAMP):
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing$$missing (apt-get, this can take a few minutes)"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+	fi
+	@mkdir -p $(@D) && touch $@
+
+$(BUILD)/obj/controller/%.o: controller/%.c Makefile | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CTRL_CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/%.o: %.c Makefile | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIBPMOPT): $(LIB_OBJS) $(CTRL_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+$(PMOPT): $(call obj,cli/main.c) $(LIBPMOPT)
+	$(CC) $(CFLAGS) -fopenmp $< $(LIBPMOPT) $(LDLIBS) $(LDEXTRA) -o $@
+
+$(BUILD)/tests/%: $(call obj,tests/%.c) $(LIBPMOPT)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fopenmp $< $(LIBPMOPT) $(LDLIBS) -lcmocka $(LDEXTRA) -o $@
+
+$(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -fopenmp $< $(LIBPMOPT) $(LDLIBS) $(LDEXTRA) -o $@
+
+# Every test executable runs from the repository root with PMOPT pointing at
+# the program; a failing test stops the run with a non-zero status.
+test: all cross
+	@set -e; n=0; for t in $(TESTS); do \
+	  echo "== $$t"; PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) $$t; n=$$((n+1)); \
+	done; echo "make test: $$n test programs passed"
+
+bench: all
+	@for b in $(BENCHES); do echo "== $$b"; $$b || exit 1; done
+
+# The controller alone, for a Cortex-M4F: proves it needs nothing but itself.
+CROSS_CC    := arm-none-eabi-gcc
+CROSS_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c99 \
+               -pedantic -Werror -Wall -Wextra -O2
+cross: deps
+	@mkdir -p $(BUILD)/cross
+	@set -e; for f in $(CTRL_SRC); do \
+	  $(CROSS_CC) $(CROSS_FLAGS) -Icontroller -c $$f -o $(BUILD)/cross/$$(basename $$f .c).o; \
+	done; echo "cross: controller/ builds for cortex-m4 ($(words $(CTRL_SRC)) files)"
+
+run: all
+	$(PMOPT) verify --out $(BUILD)/verify
+
+asan:
+	$(MAKE) test BUILD=build/asan CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
+
+clean:
+	rm -rf build
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,21 @@
+/*
+ * cmds.h -- the pmopt subcommands.  Each takes the arguments after its name
+ * (argv[0] is the subcommand name) and returns the process exit status:
+ * 0 success, 1 a check or run failed, 2 bad input (usage, config, files).
+ * Only cli/ prints or exits.
+ */
+#ifndef PMOPT_CMDS_H
+#define PMOPT_CMDS_H
+
+#define PMOPT_VERSION "0.1.0"
+
+/* Exit statuses shared by every subcommand. */
+#define PMOPT_EXIT_OK 0
+#define PMOPT_EXIT_FAIL 1
+#define PMOPT_EXIT_INPUT 2
+
+int pmopt_cmd_demand(int argc, char **argv);
+int pmopt_cmd_verify(int argc, char **argv);
+int pmopt_cmd_testproblem(int argc, char **argv);
+
+#endif /* PMOPT_CMDS_H */

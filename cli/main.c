@@ -1,0 +1,58 @@
+/*
+ * main.c -- the pmopt program: dispatches to one subcommand per file
+ * (cli/cmd_*.c).  Usage errors exit with status 2.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cmds.h"
+
+typedef struct pmopt_command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} pmopt_command;
+
+static const pmopt_command commands[] = {
+    {"demand", pmopt_cmd_demand, "bus load of a drive cycle: energy, mean and peak power"},
+    {"verify", pmopt_cmd_verify, "component model checks against the paper's section 4"},
+    {"testproblem", pmopt_cmd_testproblem, "run NSGA-II on a standard test problem (ZDT, DTLZ, ...)"},
+};
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: pmopt COMMAND [ARGS...]\n"
+            "       pmopt COMMAND --help\n"
+            "       pmopt --version\n\n"
+            "Power management design for a fuel-cell / battery / supercapacitor vehicle.\n\n"
+            "commands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) {
+        fprintf(out, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    }
+    fprintf(out, "\nExit status: 0 ok, 1 a check or run failed, 2 bad input.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return PMOPT_EXIT_INPUT;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return PMOPT_EXIT_OK;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("pmopt %s\n", PMOPT_VERSION);
+        return PMOPT_EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) {
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            return commands[i].run(argc - 1, argv + 1);
+        }
+    }
+    fprintf(stderr, "pmopt: unknown command '%s' (try 'pmopt --help')\n", argv[1]);
+    return PMOPT_EXIT_INPUT;
+}

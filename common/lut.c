@@ -1,0 +1,119 @@
+/*
+ * lut.c -- linear interpolation tables (see lut.h).  Lookups use a binary
+ * search: tables are small (<= 64 points) and called from the closed loop.
+ */
+#include "lut.h"
+
+#include <math.h>
+#include <string.h>
+
+pmo_status lut1d_validate(const lut1d *lut, const char *name, pmo_err *err)
+{
+    if (lut == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: table is NULL", name);
+    }
+    if (lut->n < 2 || lut->n > LUT_MAX_POINTS) {
+        return pmo_fail(err, PMO_ERR_RANGE, "%s: %zu points (expected 2..%d)", name, lut->n,
+                        LUT_MAX_POINTS);
+    }
+    for (size_t i = 0; i < lut->n; ++i) {
+        if (!isfinite(lut->x[i]) || !isfinite(lut->y[i])) {
+            return pmo_fail(err, PMO_ERR_NONFINITE, "%s: point %zu is not finite", name, i + 1);
+        }
+        if (i > 0 && !(lut->x[i] > lut->x[i - 1])) {
+            return pmo_fail(err, PMO_ERR_RANGE,
+                            "%s: breakpoints not strictly increasing at point %zu (%g after %g)",
+                            name, i + 1, lut->x[i], lut->x[i - 1]);
+        }
+    }
+    return PMO_OK;
+}
+
+pmo_status lut1d_init(lut1d *lut, const double *x, const double *y, size_t n, const char *name,
+                      pmo_err *err)
+{
+    if (lut == NULL || x == NULL || y == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: NULL argument", name);
+    }
+    if (n < 2 || n > LUT_MAX_POINTS) {
+        return pmo_fail(err, PMO_ERR_RANGE, "%s: %zu points (expected 2..%d)", name, n,
+                        LUT_MAX_POINTS);
+    }
+    memset(lut, 0, sizeof *lut);
+    lut->n = n;
+    memcpy(lut->x, x, n * sizeof *x);
+    memcpy(lut->y, y, n * sizeof *y);
+    return lut1d_validate(lut, name, err);
+}
+
+/* Index i such that x[i] <= v < x[i+1], for v strictly inside the table. */
+static size_t lut_segment(const double *xs, size_t n, double v)
+{
+    size_t lo = 0;
+    size_t hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (xs[mid] <= v) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return lo;
+}
+
+double lut1d_eval(const lut1d *lut, double x, bool *saturated)
+{
+    size_t n = lut->n;
+    bool sat = false;
+    double y;
+    if (!(x > lut->x[0])) { /* also catches NaN: clamp low */
+        sat = !(x == lut->x[0]);
+        y = lut->y[0];
+    } else if (!(x < lut->x[n - 1])) {
+        sat = !(x == lut->x[n - 1]);
+        y = lut->y[n - 1];
+    } else {
+        size_t i = lut_segment(lut->x, n, x);
+        double w = (x - lut->x[i]) / (lut->x[i + 1] - lut->x[i]);
+        y = lut->y[i] + w * (lut->y[i + 1] - lut->y[i]);
+    }
+    if (saturated != NULL) {
+        *saturated = sat;
+    }
+    return y;
+}
+
+bool lut1d_is_increasing(const lut1d *lut)
+{
+    for (size_t i = 1; i < lut->n; ++i) {
+        if (!(lut->y[i] > lut->y[i - 1])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool lut1d_is_decreasing(const lut1d *lut)
+{
+    for (size_t i = 1; i < lut->n; ++i) {
+        if (!(lut->y[i] < lut->y[i - 1])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+double lut1d_eval_inverse(const lut1d *lut, double y, bool *saturated)
+{
+    lut1d inv;
+    size_t n = lut->n;
+    bool increasing = lut1d_is_increasing(lut);
+    inv.n = n;
+    for (size_t i = 0; i < n; ++i) {
+        size_t k = increasing ? i : n - 1 - i;
+        inv.x[i] = lut->y[k];
+        inv.y[i] = lut->x[k];
+    }
+    return lut1d_eval(&inv, y, saturated);
+}

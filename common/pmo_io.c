@@ -1,0 +1,74 @@
+/*
+ * pmo_io.c -- write-to-temporary-then-rename (see pmo_io.h).  POSIX is
+ * needed here for fsync/getpid/mkdir.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "pmo_io.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+pmo_status pmo_atomic_open(pmo_atomic_file *f, const char *path, pmo_err *err)
+{
+    memset(f, 0, sizeof *f);
+    if (path == NULL || path[0] == '\0') {
+        return pmo_fail(err, PMO_ERR_ARG, "empty output path");
+    }
+    if (strlen(path) >= sizeof f->path) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: output path too long", path);
+    }
+    snprintf(f->path, sizeof f->path, "%s", path);
+    snprintf(f->tmp_path, sizeof f->tmp_path, "%s.tmp.%ld", path, (long)getpid());
+    f->fp = fopen(f->tmp_path, "wb");
+    if (f->fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO, "%s: cannot write (%s)", path, strerror(errno));
+    }
+    return PMO_OK;
+}
+
+pmo_status pmo_atomic_commit(pmo_atomic_file *f, pmo_err *err)
+{
+    if (f->fp == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: file not open", f->path);
+    }
+    int bad = ferror(f->fp);
+    bad |= fflush(f->fp) != 0;
+    bad |= fsync(fileno(f->fp)) != 0;
+    int saved = errno;
+    bad |= fclose(f->fp) != 0;
+    f->fp = NULL;
+    if (bad) {
+        unlink(f->tmp_path);
+        return pmo_fail(err, PMO_ERR_IO, "%s: write failed (%s)", f->path, strerror(saved));
+    }
+    if (rename(f->tmp_path, f->path) != 0) {
+        saved = errno;
+        unlink(f->tmp_path);
+        return pmo_fail(err, PMO_ERR_IO, "%s: rename failed (%s)", f->path, strerror(saved));
+    }
+    return PMO_OK;
+}
+
+void pmo_atomic_abort(pmo_atomic_file *f)
+{
+    if (f->fp != NULL) {
+        fclose(f->fp);
+        f->fp = NULL;
+        unlink(f->tmp_path);
+    }
+}
+
+pmo_status pmo_mkdir(const char *path, pmo_err *err)
+{
+    if (mkdir(path, 0777) == 0 || errno == EEXIST) {
+        struct stat st;
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+            return PMO_OK;
+        }
+        return pmo_fail(err, PMO_ERR_IO, "%s: exists and is not a directory", path);
+    }
+    return pmo_fail(err, PMO_ERR_IO, "%s: cannot create directory (%s)", path, strerror(errno));
+}
