@@ -1,0 +1,45 @@
+/*
+ * fuelcell.h -- fuel-cell system, paper section 3.1: quasi-static, from two
+ * LUTs of a Ballard Nexa 1.2 kW module (V-I and efficiency-power), scaled by
+ * n_fc modules (fuelcell.c states how they are connected).
+ * Sign convention: i_A >= 0 delivers.  No dynamic state: rate limits are the
+ * controller's.  Implemented in fuelcell.c.
+ */
+#ifndef PLANT_FUELCELL_H
+#define PLANT_FUELCELL_H
+
+#include <stddef.h>
+
+#include "cfg.h"
+#include "lut.h"
+#include "pmo_status.h"
+
+typedef struct fc_params {
+    size_t n_fc;              /* number of modules (sizing knob) */
+    lut1d v_V_of_i_A;         /* one module: voltage over current */
+    lut1d eta_of_p_frac;      /* one module: system efficiency over P / P_rated */
+    double p_rated_W;         /* one module's rated power (1200) */
+    double i_max_A;           /* current limit of the system */
+} fc_params;
+
+typedef struct fc_output {
+    double i_A;        /* system current (clamped to [0, i_max_A]) */
+    double u_V;        /* system terminal voltage */
+    double p_W;        /* electric power delivered */
+    double eta_frac;   /* system efficiency at that power */
+    double p_h2_W;     /* hydrogen power, LHV basis: p_W / eta */
+    double mdot_h2_kgps; /* hydrogen mass flow */
+} fc_output;
+
+void fc_params_default(fc_params *p);
+pmo_status fc_params_validate(const fc_params *p, pmo_err *err);
+/* Operating point at current i_A. */
+void fc_eval(const fc_params *p, double i_A, fc_output *out);
+/* Current that delivers electric power p_W (>= 0), by inverting V-I;
+ * clamped to i_max_A. */
+double fc_current_for_power_A(const fc_params *p, double p_W);
+
+extern const cfg_key fc_cfg_keys[];
+extern const size_t fc_cfg_n_keys;
+
+#endif /* PLANT_FUELCELL_H */

@@ -1,0 +1,62 @@
+/*
+ * supercap.h -- supercapacitor bank, paper section 3.3, eq 13-31.
+ *
+ * One module: C_SC = 300 F, C_p = C_SC/13, R_1 = 2 mOhm (series), R_2 = 200 Ohm
+ * (self-discharge, parallel to C_SC), R_p (the C_p branch's resistance, value
+ * documented in supercap.c), R_3 = 10 Ohm (overcharge protection path with its
+ * switch).  The bank is n_series x n_parallel modules (36 x 4 by default).
+ * States: 'u_p_V' and 'u_2_V' (bank level).  Sign convention: i_A > 0 means
+ * the bank delivers power (discharge), i.e. the paper's I_norm = -i_A.
+ *   u_sc_V = -R_1*i_A + u_p_V + u_2_V                      (eq 20)
+ * SoC definition: see supercap.c (sc_soc).  Implemented in supercap.c.
+ */
+#ifndef PLANT_SUPERCAP_H
+#define PLANT_SUPERCAP_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "cfg.h"
+#include "pmo_status.h"
+
+typedef struct sc_params {
+    double c_module_F;     /* C_SC per module (300) */
+    double cp_ratio;       /* C_p = C_SC / cp_ratio (13) */
+    double r1_module_Ohm;  /* R_1 (0.002) */
+    double r2_module_Ohm;  /* R_2 (200) */
+    double rp_module_Ohm;  /* R_p */
+    double r3_module_Ohm;  /* R_3 (10) */
+    double u_module_max_V; /* rated module voltage (14); protection switch closes above */
+    size_t n_series;       /* 36 */
+    size_t n_parallel;     /* 4: the sizing knob 'sc_parallel' */
+    double soc_min_frac;   /* allowed SoC window */
+    double soc_max_frac;
+    double i_max_A;        /* |current| limit of the bank */
+} sc_params;
+
+typedef struct sc_state {
+    double u_p_V;
+    double u_2_V;
+} sc_state;
+
+void sc_params_default(sc_params *p);
+pmo_status sc_params_validate(const sc_params *p, pmo_err *err);
+/* Bank-level equivalent values derived from the module values. */
+double sc_bank_c_F(const sc_params *p);     /* C_SC * n_parallel / n_series */
+double sc_bank_u_max_V(const sc_params *p); /* u_module_max_V * n_series (504, eq 29) */
+/* Rest state at 'soc' (both capacitors at the same voltage). */
+void sc_state_init(sc_state *s, const sc_params *p, double soc);
+/* Right-hand side of eq 18 (plus the protection path when its switch is closed). */
+void sc_deriv(const sc_params *p, const sc_state *s, double i_A, sc_state *ds_dt);
+/* Terminal voltage, eq 20. */
+double sc_voltage_V(const sc_params *p, const sc_state *s, double i_A);
+/* State of charge of the bank, fraction. */
+double sc_soc(const sc_params *p, const sc_state *s);
+/* Exact step over dt_s at constant i_A (linear network; protection path
+ * handled as documented): the fast fidelity's step. */
+void sc_step_exact(const sc_params *p, sc_state *s, double i_A, double dt_s);
+
+extern const cfg_key sc_cfg_keys[];
+extern const size_t sc_cfg_n_keys;
+
+#endif /* PLANT_SUPERCAP_H */
