@@ -80,9 +80,13 @@ $(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
 # Every test executable runs from the repository root with PMOPT pointing at
 # the program; a failing test stops the run with a non-zero status.
 test: all cross
-	@set -e; n=0; for t in $(TESTS); do \
-	  echo "== $$t"; PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) $$t; n=$$((n+1)); \
-	done; echo "make test: $$n test programs passed"
+	@pass=0; fail=0; failed=""; for t in $(TESTS); do \
+	  echo "== $$t"; \
+	  if PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) $$t; then pass=$$((pass+1)); \
+	  else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
+	done; \
+	[ -z "$$failed" ] || echo "failed test programs:$$failed"; \
+	echo "tests: $$pass passed, $$fail failed"; [ $$fail -eq 0 ]
 
 bench: all
 	@for b in $(BENCHES); do echo "== $$b"; $$b || exit 1; done
