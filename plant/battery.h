@@ -10,6 +10,10 @@
  *   d u_tl_V/dt = -u_tl_V/(r_tl*c_tl) - i_A/c_tl
  *   u_bat_V     = g(soc) + u_ts_V + u_tl_V - r_s*i_A        (eq 8, 10)
  * All parameters are for the whole pack (n_series cells).
+ * Capacity: 'capacity_As' is the value the model uses.  After loading a
+ * config call bat_params_resolve: it sets capacity_As from 'capacity_cfg_As'
+ * when that is > 0 (config key capacity_Ah), otherwise from eq 12:
+ * capacity_As = energy_stored_J / (mean of g over soc 0..1).
  * Implemented in battery.c.
  */
 #ifndef PLANT_BATTERY_H
@@ -31,6 +35,8 @@ typedef struct bat_params {
     double soc_min_frac;  /* allowed window kept by power management (0.15) */
     double soc_max_frac;  /* (0.95) */
     double i_max_A;       /* |current| limit of the pack, both directions */
+    double energy_stored_J;  /* eq 12: energy stored from soc 0 to 1 at open circuit (6.2 MJ) */
+    double capacity_cfg_As;  /* configured capacity; 0 = derive from energy_stored_J */
 } bat_params;
 
 typedef struct bat_state {
@@ -43,6 +49,13 @@ typedef struct bat_state {
 void bat_params_default(bat_params *p);
 /* Ranges, finiteness, LUT monotonicity.  PMO_ERR_RANGE / _NONFINITE. */
 pmo_status bat_params_validate(const bat_params *p, pmo_err *err);
+/* Sets capacity_As from capacity_cfg_As (> 0) or else from energy_stored_J
+ * and the OCV table (see top).  Call after the config is loaded, before
+ * bat_params_validate.  PMO_ERR_RANGE / _NONFINITE on a bad table or energy. */
+pmo_status bat_params_resolve(bat_params *p, pmo_err *err);
+/* Mean of g over soc 0..1 [V] (exact integral of the piecewise-linear table;
+ * the table is clamped outside its soc range). */
+double bat_ocv_mean_V(const bat_params *p);
 /* Rest state at 'soc' (transient voltages zero). */
 void bat_state_init(bat_state *s, double soc);
 /* Right-hand side of eq 6 at constant current i_A. */

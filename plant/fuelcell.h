@@ -1,7 +1,8 @@
 /*
  * fuelcell.h -- fuel-cell system, paper section 3.1: quasi-static, from two
  * LUTs of a Ballard Nexa 1.2 kW module (V-I and efficiency-power), scaled by
- * n_fc modules (fuelcell.c states how they are connected).
+ * n_fc modules connected in series (same current, n_fc times the module
+ * voltage and power; see fuelcell.c).
  * Sign convention: i_A >= 0 delivers.  No dynamic state: rate limits are the
  * controller's.  Implemented in fuelcell.c.
  */
@@ -38,6 +39,10 @@ void fc_eval(const fc_params *p, double i_A, fc_output *out);
 /* Current that delivers electric power p_W (>= 0), by inverting V-I;
  * clamped to i_max_A. */
 double fc_current_for_power_A(const fc_params *p, double p_W);
+
+/* Electric power at i_max_A [W]: the largest power fc_current_for_power_A
+ * can deliver (P(I) is increasing up to i_max_A, fc_params_validate checks). */
+double fc_power_max_W(const fc_params *p);
 
 extern const cfg_key fc_cfg_keys[];
 extern const size_t fc_cfg_n_keys;

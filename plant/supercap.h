@@ -44,17 +44,38 @@ pmo_status sc_params_validate(const sc_params *p, pmo_err *err);
 /* Bank-level equivalent values derived from the module values. */
 double sc_bank_c_F(const sc_params *p);     /* C_SC * n_parallel / n_series */
 double sc_bank_u_max_V(const sc_params *p); /* u_module_max_V * n_series (504, eq 29) */
-/* Rest state at 'soc' (both capacitors at the same voltage). */
+/* Rest state at 'soc': u_p_V = 0 (C_p has relaxed through R_p) and
+ * u_2_V = sc_bank_u_max_V * sqrt(soc) (the inverse of sc_soc). */
 void sc_state_init(sc_state *s, const sc_params *p, double soc);
 /* Right-hand side of eq 18 (plus the protection path when its switch is closed). */
 void sc_deriv(const sc_params *p, const sc_state *s, double i_A, sc_state *ds_dt);
 /* Terminal voltage, eq 20. */
 double sc_voltage_V(const sc_params *p, const sc_state *s, double i_A);
-/* State of charge of the bank, fraction. */
+/* State of charge of the bank, fraction: energy-based,
+ * u_2_V*|u_2_V| / sc_bank_u_max_V^2 (the main capacitor's energy over its
+ * energy at rated voltage; negative if u_2_V < 0). */
 double sc_soc(const sc_params *p, const sc_state *s);
 /* Exact step over dt_s at constant i_A (linear network; protection path
- * handled as documented): the fast fidelity's step. */
+ * handled as documented): the fast fidelity's step.  The protection switch
+ * is evaluated at the start of the step and held over it, so the step is
+ * exact for that switch position (2x2 matrix exponential when closed); keep
+ * dt_s short where the module voltage crosses u_module_max_V. */
 void sc_step_exact(const sc_params *p, sc_state *s, double i_A, double dt_s);
+
+/* true when the overcharge protection switch is closed: the capacitor
+ * voltage (u_p_V + u_2_V) / n_series of one module exceeds u_module_max_V.
+ * R_3 then bleeds (u_p_V + u_2_V)/R_3 from the capacitor network (it sits
+ * behind R_1, so the terminal equation is unchanged). */
+bool sc_protection_closed(const sc_params *p, const sc_state *s);
+/* Bank-level equivalents of the module values (R * n_series / n_parallel,
+ * C * n_parallel / n_series). */
+double sc_bank_cp_F(const sc_params *p);
+double sc_bank_r1_Ohm(const sc_params *p);
+double sc_bank_r2_Ohm(const sc_params *p);
+double sc_bank_rp_Ohm(const sc_params *p);
+double sc_bank_r3_Ohm(const sc_params *p);
+/* Energy stored in C_SC and C_p of the bank [J]. */
+double sc_energy_J(const sc_params *p, const sc_state *s);
 
 extern const cfg_key sc_cfg_keys[];
 extern const size_t sc_cfg_n_keys;
