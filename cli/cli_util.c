@@ -1,0 +1,132 @@
+/*
+ * cli_util.c -- shared helpers of the pmopt subcommands (see cli_util.h).
+ */
+#include "cli_util.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cfg.h"
+#include "cmds.h"
+
+int pmopt_cli_input_error(const pmo_err *err)
+{
+    const char *msg = err != NULL && err->msg[0] != '\0' ? err->msg : "bad input";
+    /* one line: cut at the first newline a message might carry */
+    size_t n = strcspn(msg, "\n");
+    fprintf(stderr, "%.*s\n", (int)n, msg);
+    return PMOPT_EXIT_INPUT;
+}
+
+int pmopt_cli_usage_error(const char *cmd, const char *fmt, ...)
+{
+    char what[PMO_ERR_MSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "pmopt %s: %s (try 'pmopt %s --help')\n", cmd, what, cmd);
+    return PMOPT_EXIT_INPUT;
+}
+
+bool pmopt_cli_option(int argc, char **argv, int *i, const char *name, const char **value)
+{
+    const char *arg = argv[*i];
+    size_t n = strlen(name);
+    if (strncmp(arg, name, n) != 0) {
+        return false;
+    }
+    if (arg[n] == '=') {
+        *value = arg + n + 1;
+        return true;
+    }
+    if (arg[n] != '\0') {
+        return false;
+    }
+    if (*i + 1 < argc) {
+        *i += 1;
+        *value = argv[*i];
+    } else {
+        *value = NULL;
+    }
+    return true;
+}
+
+bool pmopt_cli_wants_help(int argc, char **argv)
+{
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+pmo_status pmopt_cli_parse_double(const char *option, const char *text, double lo, double hi,
+                                  double *out, pmo_err *err)
+{
+    double v = 0.0;
+    if (text == NULL || !cfg_parse_double(text, &v)) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: '%s' is not a number (expected %g .. %g)", option,
+                        text != NULL ? text : "", lo, hi);
+    }
+    if (v < lo || v > hi) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: %s out of range (expected %g .. %g)", option, text,
+                        lo, hi);
+    }
+    *out = v;
+    return PMO_OK;
+}
+
+pmo_status pmopt_cli_parse_size(const char *option, const char *text, size_t lo, size_t hi,
+                                size_t *out, pmo_err *err)
+{
+    bool digits = text != NULL && text[0] != '\0';
+    for (const char *p = text; digits && *p != '\0'; ++p) {
+        digits = isdigit((unsigned char)*p) != 0;
+    }
+    if (!digits) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: '%s' is not an integer (expected %zu .. %zu)",
+                        option, text != NULL ? text : "", lo, hi);
+    }
+    errno = 0;
+    unsigned long long v = strtoull(text, NULL, 10);
+    if (errno == ERANGE || v < lo || v > hi) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: %s out of range (expected %zu .. %zu)", option,
+                        text, lo, hi);
+    }
+    *out = (size_t)v;
+    return PMO_OK;
+}
+
+pmo_status pmopt_cli_parse_range(const char *option, const char *text, double lo, double hi,
+                                 double *a, double *b, pmo_err *err)
+{
+    const char *colon = text != NULL ? strchr(text, ':') : NULL;
+    char first[64];
+    if (colon == NULL || (size_t)(colon - text) >= sizeof first) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: '%s' (expected A:B, e.g. 820:1144)", option,
+                        text != NULL ? text : "");
+    }
+    memcpy(first, text, (size_t)(colon - text));
+    first[colon - text] = '\0';
+    double x = 0.0;
+    double y = 0.0;
+    pmo_status st = pmopt_cli_parse_double(option, first, lo, hi, &x, err);
+    if (st == PMO_OK) {
+        st = pmopt_cli_parse_double(option, colon + 1, lo, hi, &y, err);
+    }
+    if (st == PMO_OK && !(x < y)) {
+        st = pmo_fail(err, PMO_ERR_ARG, "%s: '%s' (expected A < B)", option, text);
+    }
+    if (st == PMO_OK) {
+        *a = x;
+        *b = y;
+    }
+    return st;
+}

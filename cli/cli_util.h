@@ -1,0 +1,48 @@
+/*
+ * cli_util.h -- small helpers shared by the pmopt subcommands: option
+ * values, number parsing with one-line errors, and the "print one line on
+ * stderr, return exit status 2" convention for bad input.  Only cli/ uses
+ * these (they print).
+ */
+#ifndef PMOPT_CLI_UTIL_H
+#define PMOPT_CLI_UTIL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "pmo_status.h"
+
+/* Prints err->msg (already "FILE:LINE: ..." for input errors) as one line
+ * on stderr and returns PMOPT_EXIT_INPUT (2). */
+int pmopt_cli_input_error(const pmo_err *err);
+
+/* Prints "pmopt CMD: <message> (try 'pmopt CMD --help')" on stderr and
+ * returns PMOPT_EXIT_INPUT (2). */
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+int pmopt_cli_usage_error(const char *cmd, const char *fmt, ...);
+
+/* Matches option 'name' at argv[*i], as "--name VALUE" or "--name=VALUE".
+ * Returns true when it matched; then '*value' is the value (NULL when the
+ * value is missing) and '*i' points at the last argument consumed. */
+bool pmopt_cli_option(int argc, char **argv, int *i, const char *name, const char **value);
+
+/* true when argv has "--help" or "-h". */
+bool pmopt_cli_wants_help(int argc, char **argv);
+
+/* Parses a finite double in [lo, hi] from all of 'text'.  On failure fills
+ * 'err' with "OPTION: 'TEXT' is not a number (expected LO .. HI)" or
+ * "... out of range ..." and returns PMO_ERR_ARG. */
+pmo_status pmopt_cli_parse_double(const char *option, const char *text, double lo, double hi,
+                                  double *out, pmo_err *err);
+
+/* Parses a non-negative integer in [lo, hi] (decimal digits only). */
+pmo_status pmopt_cli_parse_size(const char *option, const char *text, size_t lo, size_t hi,
+                                size_t *out, pmo_err *err);
+
+/* Parses "A:B" with finite A < B, both in [lo, hi]. */
+pmo_status pmopt_cli_parse_range(const char *option, const char *text, double lo, double hi,
+                                 double *a, double *b, pmo_err *err);
+
+#endif /* PMOPT_CLI_UTIL_H */

@@ -1,0 +1,305 @@
+/*
+ * config.c -- the pmopt configuration file (see config.h).
+ *
+ * Every section is one row of 'pmopt_sections' below: the INI section name,
+ * where its params struct lives inside pmopt_config, the module's cfg_key
+ * table, and an adapter to the module's validate function.  cfg checks each
+ * key's type and range with line numbers; the validate step then checks the
+ * whole struct (cross-field rules) and its message is reported at the line
+ * of the section header.
+ */
+#include "config.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cfg.h"
+
+#define PMOPT_FNV_OFFSET 14695981039346656037ULL
+#define PMOPT_FNV_PRIME 1099511628211ULL
+
+uint64_t pmopt_fnv1a64(const void *data, size_t len)
+{
+    const unsigned char *p = data;
+    uint64_t h = PMOPT_FNV_OFFSET;
+    for (size_t i = 0; i < len; ++i) {
+        h ^= p[i];
+        h *= PMOPT_FNV_PRIME;
+    }
+    return h;
+}
+
+/* ---- keys of the sections that belong to the program itself ---- */
+
+static const cfg_key pmopt_meta_keys[] = {
+    {"name", CFG_STRING, offsetof(pmopt_meta, name), 0, 0, false, 0, 0, 0, PMOPT_CONFIG_NAME_LEN,
+     "run name used in outputs"},
+};
+static const size_t pmopt_meta_n_keys = sizeof pmopt_meta_keys / sizeof pmopt_meta_keys[0];
+
+static const cfg_key pmopt_cycle_keys[] = {
+    {"source", CFG_STRING, offsetof(pmopt_cycle_spec, source), 0, 0, false, 0, 0, 0,
+     PMOPT_CONFIG_PATH_LEN, "nedc (built-in UNECE R83) or a CSV file relative to the config"},
+    {"idle_lead_s", CFG_DOUBLE, offsetof(pmopt_cycle_spec, idle_lead_s), 0.0, 3600.0, false, 0, 0,
+     0, 0, "standstill before the cycle in s"},
+};
+static const size_t pmopt_cycle_n_keys = sizeof pmopt_cycle_keys / sizeof pmopt_cycle_keys[0];
+
+static const cfg_key pmopt_sim_keys[] = {
+    {"ts_s", CFG_DOUBLE, offsetof(pmopt_sim, ts_s), 1e-4, 10.0, false, 0, 0, 0, 0,
+     "sample period in s"},
+};
+static const size_t pmopt_sim_n_keys = sizeof pmopt_sim_keys / sizeof pmopt_sim_keys[0];
+
+/* ---- validate adapters (no function-pointer casts) ---- */
+
+static pmo_status pmopt_validate_none(const void *params, pmo_err *err)
+{
+    (void)params;
+    (void)err;
+    return PMO_OK;
+}
+
+static pmo_status pmopt_validate_vehicle(const void *params, pmo_err *err)
+{
+    return veh_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_cycle(const void *params, pmo_err *err)
+{
+    const pmopt_cycle_spec *c = params;
+    if (c->source[0] == '\0') {
+        return pmo_fail(err, PMO_ERR_RANGE, "source is empty (expected nedc or a CSV path)");
+    }
+    return PMO_OK;
+}
+
+typedef struct pmopt_section {
+    const char *section;       /* INI section name */
+    size_t offset;             /* offsetof(pmopt_config, its params struct) */
+    const cfg_key *keys;       /* the module's key table */
+    const size_t *n_keys;
+    bool optional;             /* the section may be absent (defaults apply) */
+    pmo_status (*validate)(const void *params, pmo_err *err);
+} pmopt_section;
+
+/*
+ * ===== THE SECTION TABLE =====
+ * One row per INI section.  To add a section (e.g. [battery]):
+ *   1. add its params struct as a field of pmopt_config in config.h,
+ *   2. set its defaults in pmopt_config_defaults below,
+ *   3. add one row here: section name, offsetof(pmopt_config, field), the
+ *      module's cfg_key table and the address of its count, whether the
+ *      section may be absent, and a three-line validate adapter like
+ *      pmopt_validate_vehicle above.
+ */
+static const pmopt_section pmopt_sections[] = {
+    {"config", offsetof(pmopt_config, meta), pmopt_meta_keys, &pmopt_meta_n_keys, true,
+     pmopt_validate_none},
+    {"vehicle", offsetof(pmopt_config, veh), veh_cfg_keys, &veh_cfg_n_keys, false,
+     pmopt_validate_vehicle},
+    {"cycle", offsetof(pmopt_config, cycle), pmopt_cycle_keys, &pmopt_cycle_n_keys, true,
+     pmopt_validate_cycle},
+    {"sim", offsetof(pmopt_config, sim), pmopt_sim_keys, &pmopt_sim_n_keys, true,
+     pmopt_validate_none},
+};
+#define PMOPT_N_SECTIONS (sizeof pmopt_sections / sizeof pmopt_sections[0])
+
+void pmopt_config_defaults(pmopt_config *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    snprintf(cfg->meta.name, sizeof cfg->meta.name, "%s", "pmopt");
+    veh_params_default(&cfg->veh);
+    snprintf(cfg->cycle.source, sizeof cfg->cycle.source, "%s", "nedc");
+    cfg->cycle.idle_lead_s = 0.0;
+    cfg->sim.ts_s = 0.01;
+}
+
+/* Reads a whole file; the caller frees '*data'. */
+static pmo_status pmopt_read_file(const char *path, char **data, size_t *len, pmo_err *err)
+{
+    *data = NULL;
+    *len = 0;
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a readable file)", path,
+                        strerror(errno));
+    }
+    size_t cap = 4096;
+    size_t n = 0;
+    char *buf = malloc(cap);
+    pmo_status st = buf == NULL ? pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path)
+                                : PMO_OK;
+    while (st == PMO_OK) {
+        if (n == cap) {
+            char *bigger = realloc(buf, 2 * cap);
+            if (bigger == NULL) {
+                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
+                break;
+            }
+            buf = bigger;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (got == 0) {
+            if (ferror(fp)) {
+                st = pmo_fail(err, PMO_ERR_IO, "%s:0: read error (expected a readable file)",
+                              path);
+            }
+            break;
+        }
+    }
+    fclose(fp);
+    if (st != PMO_OK) {
+        free(buf);
+        return st;
+    }
+    *data = buf;
+    *len = n;
+    return PMO_OK;
+}
+
+pmo_status pmopt_config_file_hash(const char *path, uint64_t *hash, pmo_err *err)
+{
+    if (path == NULL || hash == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "pmopt_config_file_hash: NULL argument");
+    }
+    char *data = NULL;
+    size_t len = 0;
+    pmo_status st = pmopt_read_file(path, &data, &len, err);
+    if (st == PMO_OK) {
+        *hash = pmopt_fnv1a64(data, len);
+    }
+    free(data);
+    return st;
+}
+
+/* Line of the "[section]" header in 'text' (1 when absent). */
+static size_t pmopt_section_line(const char *text, size_t len, const char *section)
+{
+    size_t line = 1;
+    size_t pos = 0;
+    size_t sl = strlen(section);
+    while (pos < len) {
+        size_t p = pos;
+        while (p < len && (text[p] == ' ' || text[p] == '\t')) {
+            ++p;
+        }
+        if (p + sl + 2 <= len && text[p] == '[' && strncmp(text + p + 1, section, sl) == 0 &&
+            text[p + 1 + sl] == ']') {
+            return line;
+        }
+        const char *nl = memchr(text + pos, '\n', len - pos);
+        if (nl == NULL) {
+            break;
+        }
+        pos = (size_t)(nl - text) + 1;
+        ++line;
+    }
+    return 1;
+}
+
+static void pmopt_dirname(const char *path, char *dir, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    if (slash == NULL) {
+        snprintf(dir, cap, ".");
+    } else if (slash == path) {
+        snprintf(dir, cap, "/");
+    } else {
+        snprintf(dir, cap, "%.*s", (int)(slash - path), path);
+    }
+}
+
+static void pmopt_base_name(const char *path, char *name, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    const char *base = slash != NULL ? slash + 1 : path;
+    const char *dot = strrchr(base, '.');
+    size_t n = dot != NULL && dot > base ? (size_t)(dot - base) : strlen(base);
+    snprintf(name, cap, "%.*s", (int)n, base);
+}
+
+pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err)
+{
+    if (path == NULL || cfg == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "pmopt_config_load: NULL argument");
+    }
+    if (strlen(path) >= PMOPT_CONFIG_PATH_LEN) {
+        return pmo_fail(err, PMO_ERR_ARG, "%.64s...:0: path too long (expected < %d bytes)", path,
+                        PMOPT_CONFIG_PATH_LEN);
+    }
+    pmopt_config *tmp = malloc(sizeof *tmp);
+    if (tmp == NULL) {
+        return pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
+    }
+    pmopt_config_defaults(tmp);
+    pmopt_base_name(path, tmp->meta.name, sizeof tmp->meta.name);
+    char *text = NULL;
+    size_t len = 0;
+    pmo_status st = pmopt_read_file(path, &text, &len, err);
+    if (st == PMO_OK) {
+        tmp->content_hash = pmopt_fnv1a64(text, len);
+        cfg_binding bind[PMOPT_N_SECTIONS];
+        for (size_t i = 0; i < PMOPT_N_SECTIONS; ++i) {
+            bind[i].section = pmopt_sections[i].section;
+            bind[i].base = (char *)tmp + pmopt_sections[i].offset;
+            bind[i].keys = pmopt_sections[i].keys;
+            bind[i].n_keys = *pmopt_sections[i].n_keys;
+            bind[i].optional = pmopt_sections[i].optional;
+        }
+        st = cfg_parse_file(path, bind, PMOPT_N_SECTIONS, err);
+    }
+    for (size_t i = 0; i < PMOPT_N_SECTIONS && st == PMO_OK; ++i) {
+        pmo_err verr;
+        pmo_err_clear(&verr);
+        if (pmopt_sections[i].validate((const char *)tmp + pmopt_sections[i].offset, &verr) !=
+            PMO_OK) {
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: [%s] %s", path,
+                          pmopt_section_line(text, len, pmopt_sections[i].section),
+                          pmopt_sections[i].section, verr.msg);
+        }
+    }
+    if (st == PMO_OK) {
+        snprintf(tmp->path, sizeof tmp->path, "%s", path);
+        pmopt_dirname(path, tmp->dir, sizeof tmp->dir);
+        *cfg = *tmp;
+    }
+    free(text);
+    free(tmp);
+    return st;
+}
+
+pmo_status pmopt_config_load_cycle(const pmopt_config *cfg, const char *override_csv, cycle *out,
+                                   pmo_err *err)
+{
+    if (cfg == NULL || out == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "pmopt_config_load_cycle: NULL argument");
+    }
+    if (override_csv != NULL) {
+        return cycle_load_csv(override_csv, out, err);
+    }
+    pmo_status st;
+    if (strcmp(cfg->cycle.source, "nedc") == 0) {
+        st = cycle_nedc(0.0, out, err);
+    } else {
+        char resolved[2 * PMOPT_CONFIG_PATH_LEN + 2];
+        if (cfg->cycle.source[0] == '/' || cfg->dir[0] == '\0') {
+            snprintf(resolved, sizeof resolved, "%s", cfg->cycle.source);
+        } else {
+            snprintf(resolved, sizeof resolved, "%s/%s", cfg->dir, cfg->cycle.source);
+        }
+        st = cycle_load_csv(resolved, out, err);
+    }
+    if (st == PMO_OK) {
+        st = cycle_prepend_idle(out, cfg->cycle.idle_lead_s, err);
+        if (st != PMO_OK) {
+            cycle_free(out);
+        }
+    }
+    return st;
+}

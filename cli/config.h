@@ -1,0 +1,76 @@
+/*
+ * config.h -- the whole-program configuration of pmopt: one INI file
+ * (configs/reference.ini is the reference) parsed by common/cfg into the
+ * params structs of the modules.
+ *
+ * Sections so far:
+ *   [config]  name                      (optional; default: the file's base name)
+ *   [vehicle] veh_cfg_keys (plant/vehicle.h)
+ *   [cycle]   source = nedc | FILE.csv  (a relative path is taken from the
+ *             config file's directory), idle_lead_s (s of standstill before it)
+ *   [sim]     ts_s                      (demand / controller sample period, s)
+ * Other modules add their sections in the one table in config.c.
+ *
+ * Errors: "FILE:LINE: what is wrong (what was expected)" in err->msg,
+ * PMO_ERR_PARSE (or PMO_ERR_IO when the file cannot be read).  Nothing is
+ * written to the output on error.  Not thread-affine; a loaded config is
+ * read-only and may be shared.
+ */
+#ifndef PMOPT_CONFIG_H
+#define PMOPT_CONFIG_H
+
+#include <stdint.h>
+
+#include "cycle.h"
+#include "pmo_status.h"
+#include "vehicle.h"
+
+#define PMOPT_CONFIG_PATH_LEN 1024
+#define PMOPT_CONFIG_NAME_LEN 64
+
+typedef struct pmopt_meta {
+    char name[PMOPT_CONFIG_NAME_LEN];    /* run name for outputs and provenance */
+} pmopt_meta;
+
+typedef struct pmopt_cycle_spec {
+    char source[PMOPT_CONFIG_PATH_LEN];  /* "nedc" or a CSV path as written in the file */
+    double idle_lead_s;                  /* standstill prepended to the cycle */
+} pmopt_cycle_spec;
+
+typedef struct pmopt_sim {
+    double ts_s;                         /* sample period of the demand and the controller */
+} pmopt_sim;
+
+typedef struct pmopt_config {
+    pmopt_meta meta;                     /* [config] */
+    veh_params veh;                      /* [vehicle] */
+    pmopt_cycle_spec cycle;              /* [cycle] */
+    pmopt_sim sim;                       /* [sim] */
+    /* provenance, filled by pmopt_config_load */
+    char path[PMOPT_CONFIG_PATH_LEN];    /* the file as given */
+    char dir[PMOPT_CONFIG_PATH_LEN];     /* its directory ("." if none) */
+    uint64_t content_hash;               /* FNV-1a 64 of the file's bytes */
+} pmopt_config;
+
+/* Built-in defaults (the reference values of every section). */
+void pmopt_config_defaults(pmopt_config *cfg);
+
+/* Defaults, then the file at 'path', then every section's validation.
+ * '*cfg' is written only on success. */
+pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err);
+
+/* The cycle to run: 'override_csv' (a CSV path taken as given, used as is,
+ * without idle lead) when not NULL, else the config's [cycle] (NEDC or CSV
+ * relative to the config's directory, then idle_lead_s prepended).  The
+ * caller frees '*out' with cycle_free.  CSV errors as in cycle_load_csv. */
+pmo_status pmopt_config_load_cycle(const pmopt_config *cfg, const char *override_csv, cycle *out,
+                                   pmo_err *err);
+
+/* FNV-1a 64-bit hash of the bytes of the file at 'path' (provenance of
+ * generated files and reports). */
+pmo_status pmopt_config_file_hash(const char *path, uint64_t *hash, pmo_err *err);
+
+/* FNV-1a 64 of a memory block. */
+uint64_t pmopt_fnv1a64(const void *data, size_t len);
+
+#endif /* PMOPT_CONFIG_H */
