@@ -91,15 +91,34 @@ test: all cross
 bench: all
 	@for b in $(BENCHES); do echo "== $$b"; $$b || exit 1; done
 
-# The controller alone, for a Cortex-M4F: proves it needs nothing but itself.
+# The controller alone, for a Cortex-M4F: proves it needs nothing but itself,
+# then checks with nm that no object references an allocator, stdio or exit
+# symbol (newlib's reentrant _r variants and glibc's _chk ones included).
+# tests/test_cross.c runs the same check on the host objects.
 CROSS_CC    := arm-none-eabi-gcc
+CROSS_NM    := arm-none-eabi-nm
 CROSS_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -std=c99 \
                -pedantic -Werror -Wall -Wextra -O2
+CROSS_WARN  := -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wwrite-strings -Wvla \
+               -Wundef -Wconversion -Wdouble-promotion -Wcast-qual
+CROSS_FORBIDDEN := malloc calloc realloc reallocarray free aligned_alloc posix_memalign \
+    memalign valloc pvalloc sbrk _sbrk _malloc_r _calloc_r _realloc_r _free_r \
+    printf fprintf sprintf snprintf vprintf vfprintf vsprintf vsnprintf dprintf \
+    iprintf fiprintf siprintf sniprintf _printf_r _fprintf_r _sprintf_r _snprintf_r \
+    _vfprintf_r _iprintf_r __printf_chk __fprintf_chk __sprintf_chk __snprintf_chk \
+    __vfprintf_chk __vsnprintf_chk puts fputs putchar fputc putc _puts_r _putchar_r \
+    fopen fdopen freopen fclose fwrite fread fflush fseek ftell fgetc fgets getc \
+    getchar gets scanf fscanf sscanf perror _fopen_r _fwrite_r \
+    exit _exit _Exit abort atexit
 cross: deps
-	@mkdir -p $(BUILD)/cross
+	@mkdir -p $(BUILD)/cross && rm -f $(BUILD)/cross/*.o
 	@set -e; for f in $(CTRL_SRC); do \
-	  $(CROSS_CC) $(CROSS_FLAGS) -Icontroller -c $$f -o $(BUILD)/cross/$$(basename $$f .c).o; \
+	  $(CROSS_CC) $(CROSS_FLAGS) $(CROSS_WARN) -Icontroller -c $$f -o $(BUILD)/cross/$$(basename $$f .c).o; \
 	done; echo "cross: controller/ builds for cortex-m4 ($(words $(CTRL_SRC)) files)"
+	@bad=$$($(CROSS_NM) -u $(BUILD)/cross/*.o | awk '$$1 == "U" { print $$2 }' | sort -u | \
+	  grep -Fx $(foreach s,$(CROSS_FORBIDDEN),-e $(s)) || true); \
+	if [ -n "$$bad" ]; then echo "cross: controller/ references forbidden symbols:" $$bad; exit 1; fi; \
+	echo "cross: no allocator, stdio or exit symbol referenced ($(words $(CROSS_FORBIDDEN)) names checked)"
 
 run: all
 	$(PMOPT) verify --out $(BUILD)/verify

@@ -1,0 +1,115 @@
+/*
+ * pm_ctrl.c -- PM controller block (Moulik & Soeffker 2016, fig 18; power
+ * split fig 19) and the per-sample driver that chains mode selection (fig 16),
+ * the LUT row (fig 17) and the current split.
+ *
+ * Per sample k, with row r = rows[mode - 1] and T = ts_s:
+ *   I_fc[k]  = I_fc[k-1] + clamp(r.i_fcin_A - I_fc[k-1], +-r.ratelimit_fc_Aps*T)
+ *   I_diff   = I_board[k] - I_fc[k]
+ *   u        = I_diff * r.powersplit
+ *   v        = I_b[k-1] + clamp(u - I_b[k-1], +-r.ratelimit_bat_Aps*T)
+ *   I_b[k]   = min(max(v, r.i_bat_min_A), r.i_bat_max_A)
+ *   I_sc[k]  = I_diff - I_b[k]
+ * All currents in A on the bus side, positive = the source delivers.  The
+ * battery limiter remembers I_b[k] (saturated): anti-windup, see pm.h.
+ * When the clamp is inactive the limiter returns its target itself (not
+ * prev + (target - prev)), so a slow target is passed through bit-exactly.
+ */
+#include <math.h>
+
+#include "pm.h"
+
+static pm_real pm_ratelimit(pm_real prev, pm_real target, pm_real step)
+{
+    const pm_real d = target - prev;
+    if (d > step) {
+        return prev + step;
+    }
+    if (d < -step) {
+        return prev - step;
+    }
+    return target;
+}
+
+static uint32_t pm_count(uint32_t n)
+{
+    return n < UINT32_MAX ? n + 1u : n;
+}
+
+pm_status pm_init(pm_state *st, const pm_params *p, size_t *bad_field)
+{
+    const pm_status s = pm_params_validate(p, bad_field);
+    if (s != PM_OK) {
+        return s;
+    }
+    if (st == NULL) {
+        return PM_ERR_NULL;
+    }
+    st->i_fc_A = 0.0;
+    st->i_bat_A = 0.0;
+    st->mode = PM_MODE_NONE;
+    st->dir = 0;
+    st->bat_low = false;
+    st->bat_high = false;
+    st->sc_low = false;
+    st->sc_high = false;
+    st->sc_below = false;
+    st->sc_above = false;
+    st->n_steps = 0;
+    st->n_switches = 0;
+    return PM_OK;
+}
+
+pm_status pm_step(pm_state *st, const pm_params *p, const pm_inputs *in, pm_outputs *out)
+{
+    if (st == NULL || p == NULL || in == NULL || out == NULL) {
+        if (out != NULL) {
+            out->i_fc_A = NAN;
+            out->i_bat_A = NAN;
+            out->i_sc_A = NAN;
+            out->mode = PM_MODE_NONE;
+            out->bat_saturated = false;
+        }
+        return PM_ERR_NULL;
+    }
+    if (!isfinite(in->i_board_A) || !isfinite(in->soc_bat) || !isfinite(in->soc_sc)) {
+        out->i_fc_A = NAN;
+        out->i_bat_A = NAN;
+        out->i_sc_A = NAN;
+        out->mode = PM_MODE_NONE;
+        out->bat_saturated = false;
+        return PM_ERR_NONFINITE;
+    }
+
+    const pm_mode mode = pm_select_mode(st, p, in);
+    const pm_row *r = &p->rows[(size_t)mode - 1u];
+
+    const pm_real i_fc_A = pm_ratelimit(st->i_fc_A, r->i_fcin_A, r->ratelimit_fc_Aps * p->ts_s);
+    const pm_real i_diff_A = in->i_board_A - i_fc_A;
+    const pm_real v_A =
+        pm_ratelimit(st->i_bat_A, i_diff_A * r->powersplit, r->ratelimit_bat_Aps * p->ts_s);
+    pm_real i_bat_A = v_A;
+    bool saturated = false;
+    if (i_bat_A > r->i_bat_max_A) {
+        i_bat_A = r->i_bat_max_A;
+        saturated = true;
+    } else if (i_bat_A < r->i_bat_min_A) {
+        i_bat_A = r->i_bat_min_A;
+        saturated = true;
+    }
+
+    if (st->mode != PM_MODE_NONE && st->mode != mode) {
+        st->n_switches = pm_count(st->n_switches);
+    }
+    st->mode = mode;
+    st->i_fc_A = i_fc_A;
+    st->i_bat_A = i_bat_A;
+    st->n_steps = pm_count(st->n_steps);
+
+    out->i_fc_A = i_fc_A;
+    out->i_bat_A = i_bat_A;
+    out->i_sc_A = i_diff_A - i_bat_A;
+    out->mode = mode;
+    out->bat_saturated = saturated;
+    return PM_OK;
+}
