@@ -205,8 +205,13 @@ static bool cfg_number(cfg_ctx *c, const cfg_binding *b, const cfg_key *k, const
         break;
     }
     if (check_range && (v < k->min || v > k->max)) {
-        cfg_error(c, c->line, "[%s] %s = %s out of range (expected %s)", b->section, k->key, s,
-                  range);
+        if (strcmp(what, "value") == 0) {
+            cfg_error(c, c->line, "[%s] %s = %s out of range (expected %s)", b->section, k->key,
+                      s, range);
+        } else {
+            cfg_error(c, c->line, "[%s] %s: %s = %s out of range (expected %s)", b->section,
+                      k->key, what, s, range);
+        }
         return false;
     }
     *out = v;
@@ -468,8 +473,8 @@ static int cfg_handler(void *user, const char *section, const char *name, const 
     }
     if (c->seen_line[key_index] != 0) {
         return cfg_error(c, c->line,
-                         "duplicate key '%s' in [%s] (first set at line %zu; expected each key "
-                         "once)",
+                         "duplicate key '%s' in [%s] (expected each key once; first set at "
+                         "line %zu)",
                          name, section, c->seen_line[key_index]);
     }
     c->seen_line[key_index] = c->line;
@@ -531,10 +536,20 @@ static void cfg_note_section(cfg_ctx *c, const char *line, size_t len)
     for (size_t s = 0; s < c->n_sections; ++s) {
         if (strcmp(c->sections[s].name, name) == 0) {
             cfg_error(c, c->line,
-                      "duplicate section [%s] (first at line %zu; expected each section once)",
+                      "duplicate section [%s] (expected each section once; first at line %zu)",
                       name, c->sections[s].line);
             return;
         }
+    }
+    bool known = false;
+    for (size_t b = 0; b < c->n_bindings && !known; ++b) {
+        known = strcmp(c->bindings[b].section, name) == 0;
+    }
+    if (!known) {
+        char list[384];
+        cfg_list_sections(c->bindings, c->n_bindings, list, sizeof list);
+        cfg_error(c, c->line, "unknown section [%s] (expected one of %s)", name, list);
+        return;
     }
     if (c->n_sections < CFG_MAX_SECTIONS) {
         memcpy(c->sections[c->n_sections].name, name, n + 1);
@@ -584,6 +599,11 @@ static char *cfg_reader(char *str, int num, void *stream)
     c->line++;
     if (len > 0 && line[len - 1] == '\r') {
         --len;
+    }
+    if (c->line == 1 && len >= 3 && (unsigned char)line[0] == 0xEF &&
+        (unsigned char)line[1] == 0xBB && (unsigned char)line[2] == 0xBF) {
+        line += 3; /* UTF-8 byte order mark */
+        len -= 3;
     }
     if (memchr(line, '\0', len) != NULL) {
         cfg_error(c, c->line, "NUL byte in line (expected text)");
