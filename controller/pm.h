@@ -93,7 +93,8 @@
  * | 10   | stand_sc_low    | stand | sc_below                      | FC charges the supercap into its optimal window (reserve for an immediate acceleration) |
  * | 11   | stand_sc_high   | stand | sc_above and not bat_high     | supercap moved down into its window (headroom for an immediate braking) by charging the battery from it (I_diff < 0, Powersplit > 1) |
  * | 12   | stand_bat_low   | stand | bat_low                       | supercap ready; FC recharges the battery |
- * | 13   | stand_hold      | stand | otherwise                     | everything in range: FC idles or off, nothing moves |
+ * | 13   | stand_normal    | stand | not bat_high                  | both in range: FC at a low efficient current, the split decides where it goes |
+ * | 14   | stand_hold      | stand | otherwise (bat_high)          | battery full, supercap not below its window: FC off, nothing moves |
  *
  * Invariants that the validation enforces so the table is consistent:
  * B_min < B_max, SC_min <= SC_opt_low < SC_opt_high <= SC_max, 2h smaller
@@ -154,14 +155,16 @@ const char *pm_status_str(pm_status s);
       "supercap discharged into the battery down to its optimal window")                 \
     X(STAND_BAT_LOW, "stand_bat_low", "stand, bat_low",                                  \
       "FC recharges the battery")                                                        \
-    X(STAND_HOLD, "stand_hold", "stand, otherwise", "FC idles, nothing moves")
+    X(STAND_NORMAL, "stand_normal", "stand, not bat_high",                               \
+      "FC at a low efficient current, the split decides where it goes")                  \
+    X(STAND_HOLD, "stand_hold", "stand, otherwise (bat_high)", "FC off, nothing moves")
 
 #define PM_AS_MODE(id, name, cond, intent) PM_MODE_##id,
 /* Mode numbers start at 1 as in the paper; PM_MODE_NONE is "not yet selected". */
 typedef enum pm_mode { PM_MODE_NONE = 0, PM_MODE_LIST(PM_AS_MODE) PM_MODE_END } pm_mode;
 #undef PM_AS_MODE
 
-#define PM_N_MODES 13  /* rows of the LUT block; equals PM_MODE_END - 1 */
+#define PM_N_MODES 14  /* rows of the LUT block; equals PM_MODE_END - 1 */
 #define PM_ROW_WIDTH 6 /* parameters per row */
 
 typedef struct pm_mode_info {
@@ -204,15 +207,15 @@ typedef struct pm_params {
  *   for mode m = 1..PM_N_MODES:  i_fcin_A, powersplit, i_bat_max_A,
  *       i_bat_min_A, ratelimit_fc_Aps, ratelimit_bat_Aps   (index 6(m-1)+j)
  *   then b_min, b_max, sc_min, sc_max, sc_opt_low, sc_opt_high,
- *        soc_bat_init, soc_sc_init                          (index 78..85)
+ *        soc_bat_init, soc_sc_init                          (index 84..91)
  * Fields PM_N_VEC..PM_N_FIELDS-1 are the fixed settings ts_s, i_deadband_A,
- * i_hyst_A, soc_hyst (86..89).  The same index names the offending field in
+ * i_hyst_A, soc_hyst (92..95).  The same index names the offending field in
  * pm_params_validate.
  */
 #define PM_N_GLOBAL 8
-#define PM_N_VEC (PM_N_MODES * PM_ROW_WIDTH + PM_N_GLOBAL) /* 86 */
+#define PM_N_VEC (PM_N_MODES * PM_ROW_WIDTH + PM_N_GLOBAL) /* 92 */
 #define PM_N_SETTINGS 4
-#define PM_N_FIELDS (PM_N_VEC + PM_N_SETTINGS) /* 90 */
+#define PM_N_FIELDS (PM_N_VEC + PM_N_SETTINGS) /* 96 */
 
 typedef struct pm_field_desc {
     const char *name;   /* unique: "<mode name>.<key>" for rows, else the key */

@@ -201,7 +201,7 @@ pm_status pm_params_validate(const pm_params *p, size_t *bad_field)
 
 /*
  * Hand-tuned rows for the reference vehicle (500 V bus; bus-side currents).
- * FC: 11 A (5.5 kW) at most, 6.5 A (~3.2 kW, the mean load) normally, slopes
+ * FC: 11 A (5.5 kW) at most, 7.5 A (3.75 kW, a little above the mean load) while driving, slopes
  * 0.5 A/s (250 W/s) so the fuel cell follows only the slow part of the load.
  * Battery: +-30 A, 10 A/s; the supercap takes all faster changes.
  */
@@ -211,7 +211,7 @@ static const pm_row pm_nonoptimal_rows[PM_N_MODES] = {
     {10.0, 0.5, 10.0, -30.0, 0.5, 10.0}, /*  2 drive_bat_low: battery delivers <= 10 A */
     {9.0, 1.2, 30.0, -30.0, 0.5, 10.0},  /*  3 drive_sc_low: battery also feeds the supercap */
     {3.0, 0.5, 30.0, -10.0, 0.5, 10.0},  /*  4 drive_high: FC low */
-    {6.5, 0.4, 30.0, -30.0, 0.5, 10.0},  /*  5 drive_normal */
+    {7.5, 0.4, 30.0, -30.0, 0.5, 10.0},  /*  5 drive_normal */
     {5.0, 0.0, 30.0, -30.0, 0.5, 10.0},  /*  6 brake_sc: all into the supercap */
     {2.0, 0.2, 30.0, -30.0, 0.5, 10.0},  /*  7 brake_sc_top: FC down, supercap 80 % */
     {0.0, 1.0, 30.0, -30.0, 0.5, 10.0},  /*  8 brake_bat: all into the battery */
@@ -219,7 +219,8 @@ static const pm_row pm_nonoptimal_rows[PM_N_MODES] = {
     {8.0, 0.0, 30.0, -30.0, 0.5, 10.0},  /* 10 stand_sc_low: FC charges the supercap */
     {1.0, 3.0, 30.0, -30.0, 0.5, 10.0},  /* 11 stand_sc_high: I_b = -3 A, I_sc = +2 A */
     {8.0, 1.0, 30.0, -30.0, 0.5, 10.0},  /* 12 stand_bat_low: FC charges the battery */
-    {0.0, 0.5, 30.0, -30.0, 0.5, 10.0},  /* 13 stand_hold: FC off */
+    {3.0, 1.0, 30.0, -30.0, 0.5, 10.0},  /* 13 stand_normal: FC trickle-charges the battery */
+    {0.0, 0.5, 30.0, -30.0, 0.5, 10.0},  /* 14 stand_hold: FC off */
 };
 
 void pm_params_nonoptimal(pm_params *p)

@@ -108,5 +108,8 @@ pm_mode pm_select_mode(pm_state *st, const pm_params *p, const pm_inputs *in)
     if (st->bat_low) {
         return PM_MODE_STAND_BAT_LOW;
     }
+    if (!st->bat_high) {
+        return PM_MODE_STAND_NORMAL;
+    }
     return PM_MODE_STAND_HOLD;
 }
