@@ -68,6 +68,7 @@ static void nedc_idle_lead_delays_it(void **state)
     }
     assert_true(pmo_near(cycle_speed_mps(&b, 10.0), 0.0, 0, 0));
     assert_true(pmo_near(cycle_distance_m(&a), cycle_distance_m(&b), 1e-14, 0));
+    cycle_free(&b);
     assert_int_equal(cycle_nedc(-1.0, &b, &err), PMO_ERR_RANGE);
     assert_int_equal(cycle_nedc(NAN, &b, &err), PMO_ERR_RANGE);
     cycle_free(&a);
