@@ -213,7 +213,12 @@ static void rejects_nul_bytes_and_missing_files(void **state)
     assert_int_equal(cfg_parse_file("tests/data/does_not_exist.ini", f.b, 2, &err), PMO_ERR_IO);
     assert_non_null(strstr(err.msg, "tests/data/does_not_exist.ini:0: cannot open"));
     /* an embedded NUL: written to a file because strings stop at NUL */
-    const char path[] = "build/test_cfg_nul.ini";
+    const char *build = getenv("BUILD");
+    char path[512];
+    if (build == NULL || build[0] == '\0') {
+        build = "build";
+    }
+    snprintf(path, sizeof path, "%s/test_cfg_nul.ini", build);
     FILE *fp = fopen(path, "wb");
     assert_non_null(fp);
     static const char bytes[] = "[battery]\ncapacity_Ah = 1\0 junk\n";

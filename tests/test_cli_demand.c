@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "pmo_status.h"
 
@@ -49,12 +50,16 @@ static void run_demand(const char *args, run_result *r)
     if (build == NULL || build[0] == '\0') {
         build = "build";
     }
+    /* a per-process suffix (stack address under ASLR, and the time) so that
+     * two test runs sharing a build directory do not collide */
+    int here = 0;
+    unsigned long tag = (unsigned long)(uintptr_t)&here ^ (unsigned long)time(NULL);
     char out_path[512];
     char err_path[512];
     char rc_path[512];
-    snprintf(out_path, sizeof out_path, "%s/test_cli_demand.out", build);
-    snprintf(err_path, sizeof err_path, "%s/test_cli_demand.err", build);
-    snprintf(rc_path, sizeof rc_path, "%s/test_cli_demand.rc", build);
+    snprintf(out_path, sizeof out_path, "%s/test_cli_demand.%lx.out", build, tag);
+    snprintf(err_path, sizeof err_path, "%s/test_cli_demand.%lx.err", build, tag);
+    snprintf(rc_path, sizeof rc_path, "%s/test_cli_demand.%lx.rc", build, tag);
     char cmd[2048];
     snprintf(cmd, sizeof cmd, "\"%s\" demand %s >\"%s\" 2>\"%s\"; echo $? >\"%s\"", pmopt, args,
              out_path, err_path, rc_path);
