@@ -164,6 +164,9 @@ const char *pm_status_str(pm_status s);
 typedef enum pm_mode { PM_MODE_NONE = 0, PM_MODE_LIST(PM_AS_MODE) PM_MODE_END } pm_mode;
 #undef PM_AS_MODE
 
+/* Bumped whenever pm_row/pm_params change shape or the vector order changes;
+ * a generated header can '#if PM_PARAMS_LAYOUT_VERSION != N' -> '#error'. */
+#define PM_PARAMS_LAYOUT_VERSION 1
 #define PM_N_MODES 14  /* rows of the LUT block; equals PM_MODE_END - 1 */
 #define PM_ROW_WIDTH 6 /* parameters per row */
 

@@ -297,6 +297,23 @@ static void fc_ramp_continues_across_mode_switches(void **state)
     assert_int_equal(st.n_switches, 1);
 }
 
+static void limiter_passes_a_reached_target_bit_exactly(void **state)
+{
+    (void)state;
+    /* 0.7 + (0.1 - 0.7) is 0.09999999999999998 in binary64: the limiter must
+     * hand over the target itself once it is within one step */
+    pm_params p;
+    pm_params_nonoptimal(&p);
+    p.rows[PM_MODE_DRIVE_NORMAL - 1].i_fcin_A = 0.7;
+    p.rows[PM_MODE_DRIVE_NORMAL - 1].ratelimit_fc_Aps = 1e6;
+    p.rows[PM_MODE_BRAKE_SC - 1].i_fcin_A = 0.1;
+    p.rows[PM_MODE_BRAKE_SC - 1].ratelimit_fc_Aps = 1e6;
+    pm_state st;
+    assert_int_equal(pm_init(&st, &p, NULL), PM_OK);
+    assert_true(step(&st, &p, 20.0, 0.6, 0.6).i_fc_A == 0.7);
+    assert_true(step(&st, &p, -20.0, 0.6, 0.6).i_fc_A == 0.1);
+}
+
 static void battery_limits_of_new_mode_apply_at_once(void **state)
 {
     (void)state;
@@ -343,6 +360,12 @@ static void random_run_respects_slopes_and_balance(void **state)
         soc_sc = fmin(fmax(soc_sc, 0.1), 0.99);
         pm_outputs o = step(&st, &p, i_A, soc_b, soc_sc);
         const pm_row *r = &p.rows[o.mode - 1];
+        /* the flag invariants that the validation guarantees (pm.h) */
+        assert_false(st.bat_low && st.bat_high);
+        assert_false(st.sc_low && st.sc_high);
+        assert_false(st.sc_below && st.sc_above);
+        assert_true(!st.sc_high || st.sc_above);
+        assert_true(!st.sc_low || st.sc_below);
         if (!seen[o.mode]) {
             seen[o.mode] = true;
             ++modes_seen;
@@ -713,6 +736,7 @@ int main(void)
         cmocka_unit_test(low_flag_releases_at_band_top),
         cmocka_unit_test(controller_matches_hand_computed_values),
         cmocka_unit_test(fc_ramp_continues_across_mode_switches),
+        cmocka_unit_test(limiter_passes_a_reached_target_bit_exactly),
         cmocka_unit_test(battery_limits_of_new_mode_apply_at_once),
         cmocka_unit_test(random_run_respects_slopes_and_balance),
         cmocka_unit_test(balance_is_exact_on_a_binary_grid),
