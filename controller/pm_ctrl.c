@@ -19,6 +19,14 @@
 
 #include "pm.h"
 
+/* Bit-exact results need every a*b+c rounded twice, as on the target (the
+ * M4F has no double FMA).  GCC never contracts in ISO C mode; clang does by
+ * default where the CPU has FMA, unless told so here.  GCC warns about this
+ * pragma, hence the guard. */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 static pm_real pm_ratelimit(pm_real prev, pm_real target, pm_real step)
 {
     const pm_real d = target - prev;
@@ -34,6 +42,18 @@ static pm_real pm_ratelimit(pm_real prev, pm_real target, pm_real step)
 static uint32_t pm_count(uint32_t n)
 {
     return n < UINT32_MAX ? n + 1u : n;
+}
+
+/* NaN requests, so that a stale or missing result cannot pass as valid. */
+static void pm_invalidate(pm_outputs *out)
+{
+    if (out != NULL) {
+        out->i_fc_A = (pm_real)NAN;
+        out->i_bat_A = (pm_real)NAN;
+        out->i_sc_A = (pm_real)NAN;
+        out->mode = PM_MODE_NONE;
+        out->bat_saturated = false;
+    }
 }
 
 pm_status pm_init(pm_state *st, const pm_params *p, size_t *bad_field)
@@ -63,21 +83,11 @@ pm_status pm_init(pm_state *st, const pm_params *p, size_t *bad_field)
 pm_status pm_step(pm_state *st, const pm_params *p, const pm_inputs *in, pm_outputs *out)
 {
     if (st == NULL || p == NULL || in == NULL || out == NULL) {
-        if (out != NULL) {
-            out->i_fc_A = NAN;
-            out->i_bat_A = NAN;
-            out->i_sc_A = NAN;
-            out->mode = PM_MODE_NONE;
-            out->bat_saturated = false;
-        }
+        pm_invalidate(out);
         return PM_ERR_NULL;
     }
     if (!isfinite(in->i_board_A) || !isfinite(in->soc_bat) || !isfinite(in->soc_sc)) {
-        out->i_fc_A = NAN;
-        out->i_bat_A = NAN;
-        out->i_sc_A = NAN;
-        out->mode = PM_MODE_NONE;
-        out->bat_saturated = false;
+        pm_invalidate(out);
         return PM_ERR_NONFINITE;
     }
 
