@@ -28,6 +28,7 @@ void nsga2_settings_default(nsga2_settings *s, size_t n_var)
     s->p_mut = n_var > 0 ? 1.0 / (double)n_var : 1.0;
     s->eta_m = 20.0;
     s->seed = 1;
+    s->parallel_min_s = 5.0e-4;
 }
 
 static pmo_status check_unit(double v, const char *name, pmo_err *err)
@@ -97,7 +98,8 @@ static pmo_status validate(const nsga2_problem *p, const nsga2_settings *s, pmo_
     if ((st = check_unit(s->p_cross, "p_cross", err)) != PMO_OK ||
         (st = check_unit(s->p_mut, "p_mut", err)) != PMO_OK ||
         (st = check_index(s->eta_c, "eta_c", err)) != PMO_OK ||
-        (st = check_index(s->eta_m, "eta_m", err)) != PMO_OK) {
+        (st = check_index(s->eta_m, "eta_m", err)) != PMO_OK ||
+        (st = check_index(s->parallel_min_s, "parallel_min_s", err)) != PMO_OK) {
         return st;
     }
     if (s->hv_ref != NULL) {
@@ -191,6 +193,7 @@ pmo_status nsga2_create(nsga2_run **out, const nsga2_problem *problem,
     memcpy(r->lower, problem->lower, r->n_var * sizeof *r->lower);
     memcpy(r->upper, problem->upper, r->n_var * sizeof *r->upper);
     nsga2_rng_seed(&r->rng, settings->seed);
+    r->eval_cpu_s = INFINITY;
     *out = r;
     return PMO_OK;
 }
@@ -206,16 +209,23 @@ uint64_t nsga2_problem_hash(const nsga2_run *run)
     return h;
 }
 
-/* Evaluates slots [first, first+count) in parallel; returns the number of
- * failed evaluations.  Each iteration writes only its own slot. */
+/* Evaluates slots [first, first+count), in parallel when the evaluations of
+ * the previous call took at least parallel_min_s in all (time inside the
+ * callback, summed over threads, so thread wake-up cost does not count);
+ * returns the number of failed
+ * evaluations.  Each iteration writes only its own slot, so the thread
+ * count never changes the results. */
 static size_t evaluate(nsga2_run *r, size_t first, size_t count)
 {
     const size_t n_var = r->n_var, n_obj = r->n_obj, n_con = r->n_con;
     const long long lo = (long long)first;
     const long long hi = (long long)(first + count);
-    const int nt = (int)r->n_threads;
+    const bool par = r->n_threads > 1 && r->eval_cpu_s >= r->set.parallel_min_s;
+    const int nt = par ? (int)r->n_threads : 1;
     long long failed = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (nt > 1) reduction(+ : failed)
+    double busy_s = 0.0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) if (par) \
+    reduction(+ : failed, busy_s)
     for (long long ii = lo; ii < hi; ++ii) {
         const size_t i = (size_t)ii;
         double *fi = r->f + i * n_obj;
@@ -227,7 +237,9 @@ static size_t evaluate(nsga2_run *r, size_t first, size_t count)
             gi[j] = NAN;
         }
         const size_t tid = (size_t)omp_get_thread_num();
+        const double t0_s = omp_get_wtime();
         const int status = r->eval(r->x + i * n_var, fi, gi, tid, r->user);
+        busy_s += omp_get_wtime() - t0_s;
         bool ok = status == 0;
         for (size_t m = 0; ok && m < n_obj; ++m) {
             ok = isfinite(fi[m]);
@@ -248,6 +260,7 @@ static size_t evaluate(nsga2_run *r, size_t first, size_t count)
         }
         r->cv[i] = cv;
     }
+    r->eval_cpu_s = busy_s;
     r->evaluations += count;
     r->failed += (size_t)failed;
     return (size_t)failed;

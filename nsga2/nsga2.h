@@ -93,6 +93,10 @@ typedef struct nsga2_settings {
     double eta_m;                 /* polynomial mutation index, >= 0 (20) */
     uint64_t seed;
     size_t n_threads;             /* 0: omp_get_max_threads() */
+    double parallel_min_s;        /* run a generation's evaluations in parallel only when the
+                                     previous ones took >= this much CPU time (default 5e-4 s;
+                                     0: always).  Cheap problems (ZDT) then skip the thread
+                                     wake-up cost; results are identical either way. */
     const char *checkpoint_path;  /* NULL: none; else rewritten atomically after every generation */
     const double *hv_ref;         /* [n_obj] reference point for the progress HV, or NULL */
     nsga2_progress_fn progress;   /* NULL: none */
@@ -102,13 +106,15 @@ typedef struct nsga2_settings {
 typedef struct nsga2_run nsga2_run;
 
 /* Fills 's' with the defaults above for a problem with 'n_var' variables:
- * N = 100, 250 generations, 0.9, 20, 1/n_var, 20, seed 1, all threads. */
+ * N = 100, 250 generations, 0.9, 20, 1/n_var, 20, seed 1, all threads,
+ * parallel_min_s 5e-4. */
 void nsga2_settings_default(nsga2_settings *s, size_t n_var);
 
 /* Validates the problem and settings (before allocating) and creates a run.
  * Errors: PMO_ERR_ARG (NULL pointers, n_obj < 2, N odd or < 4, bad name),
  * PMO_ERR_NONFINITE (NaN/Inf in settings or bounds), PMO_ERR_RANGE
- * (lower >= upper, probabilities outside [0,1], negative indices),
+ * (lower >= upper, probabilities outside [0,1], negative indices or
+ * parallel_min_s),
  * PMO_ERR_NOMEM.  The problem's bounds and name are copied; 'user', hv_ref,
  * checkpoint_path and progress_user must outlive the run. */
 pmo_status nsga2_create(nsga2_run **out, const nsga2_problem *problem,

@@ -48,6 +48,7 @@ struct nsga2_run {
     /* settings (copied) */
     nsga2_settings set;
     size_t n_threads;
+    double eval_cpu_s;   /* time spent in eval during the last evaluate() (INFINITY at first) */
     /* state: slots [0, N) parents, [N, 2N) children */
     double *x, *f, *g, *cv, *crowd;
     size_t *rank;

@@ -88,10 +88,12 @@ static void run_problem(const char *name, size_t pop, size_t gens, uint64_t seed
     s.generations = gens;
     s.seed = seed;
     s.n_threads = threads;
+    s.parallel_min_s = 0.0; /* always parallel, even for these cheap problems */
     s.checkpoint_path = ckpt;
     nsga2_run *r = NULL;
     pmo_err err;
     assert_int_equal(nsga2_create(&r, &p, &s, &err), PMO_OK);
+    assert_int_equal(nsga2_thread_count(r), threads);
     assert_int_equal(nsga2_solve(r, &err), PMO_OK);
     capture(r, o, tp->n_var, tp->n_obj);
     nsga2_destroy(r);
@@ -529,6 +531,61 @@ static void same_seed_same_bits_for_1_2_8_threads(void **state)
     release(&b);
 }
 
+/* Per-thread workspaces: user = one counter per thread, each call touches
+ * only user[thread] (a data race if two concurrent calls shared a thread
+ * index; ASan/TSan builds would see it), and a flag for a bad index. */
+typedef struct thread_ws {
+    size_t calls[8];
+    int bad_index;
+} thread_ws;
+
+static int eval_counting(const double *x, double *f, double *g, size_t thread, void *user)
+{
+    thread_ws *ws = user;
+    if (thread >= 4) {
+        ws->bad_index = 1;
+        return 1;
+    }
+    ++ws->calls[thread];
+    return eval_sphere2(x, f, g, thread, NULL);
+}
+
+static void per_thread_workspace(void **state)
+{
+    (void)state;
+    const double lo[] = {-1}, hi[] = {2};
+    thread_ws ws;
+    memset(&ws, 0, sizeof ws);
+    nsga2_problem p = {1, 2, 0, lo, hi, eval_counting, &ws, NULL};
+    nsga2_settings s;
+    nsga2_settings_default(&s, 1);
+    s.pop_size = 16;
+    s.generations = 20;
+    s.n_threads = 4;
+    s.parallel_min_s = 0.0;
+    nsga2_run *r = NULL;
+    pmo_err err;
+    assert_int_equal(nsga2_create(&r, &p, &s, &err), PMO_OK);
+    assert_int_equal(nsga2_thread_count(r), 4);
+    assert_int_equal(nsga2_solve(r, &err), PMO_OK);
+    assert_int_equal(ws.bad_index, 0);
+    size_t total = 0;
+    for (size_t t = 0; t < 8; ++t) {
+        total += ws.calls[t];
+    }
+    assert_int_equal(total, nsga2_evaluations(r));
+    assert_int_equal(nsga2_failed_evaluations(r), 0);
+    /* the front of f = (x^2, (x-1)^2) is x in [0, 1] */
+    size_t idx[16];
+    const size_t n = nsga2_front(r, idx);
+    assert_true(n >= 12);
+    for (size_t i = 0; i < n; ++i) {
+        const double x = nsga2_pop_x(r)[idx[i]];
+        assert_true(x >= -0.05 && x <= 1.05);
+    }
+    nsga2_destroy(r);
+}
+
 /* ------------------------------------------------------------- checkpoint */
 
 static nsga2_run *make_run(const char *name, size_t pop, size_t gens, uint64_t seed,
@@ -767,6 +824,7 @@ int main(void)
         cmocka_unit_test(bad_settings_rejected),
         cmocka_unit_test(failed_evaluations_and_stop),
         cmocka_unit_test(same_seed_same_bits_for_1_2_8_threads),
+        cmocka_unit_test(per_thread_workspace),
         cmocka_unit_test(resume_is_bit_identical),
         cmocka_unit_test(resume_after_sigkill),
         cmocka_unit_test(bad_checkpoints_rejected),
