@@ -16,6 +16,10 @@
  * the offending item.  A list or table is complete (and its length checked)
  * when the next key, the next section or the end of the file is reached.
  *
+ * Limits: inih keeps 49 characters of a key for continuation lines, so a
+ * list or table key must be shorter than that to span lines (every key in
+ * pmopt is).
+ *
  * Units: values are read in the unit named by the key (file unit), checked
  * against [min, max] in that unit, then multiplied by 'scale' to SI.
  * No globals: the parse state lives on the stack of cfg_parse_string; the
@@ -35,6 +39,7 @@
 
 #define CFG_SECTION_MAX 64  /* section names we track (longer ones are unknown anyway) */
 #define CFG_MAX_SECTIONS 64 /* distinct section headers in one file */
+#define CFG_MAX_FILE_BYTES ((size_t)1 << 24) /* a config is small text: 16 MiB is plenty */
 
 typedef enum cfg_scan {
     CFG_SCAN_OK,
@@ -771,10 +776,14 @@ pmo_status cfg_parse_file(const char *path, const cfg_binding *bindings, size_t 
     pmo_status st = PMO_OK;
     while (buf != NULL) {
         if (len == cap) {
-            char *bigger = cap < ((size_t)1 << 26) ? realloc(buf, cap * 2) : NULL;
+            if (cap >= CFG_MAX_FILE_BYTES) {
+                st = pmo_fail(err, PMO_ERR_PARSE, "%s:0: file too large (expected at most %zu "
+                              "bytes)", path, (size_t)CFG_MAX_FILE_BYTES);
+                break;
+            }
+            char *bigger = realloc(buf, cap * 2);
             if (bigger == NULL) {
-                st = pmo_fail(err, cap < ((size_t)1 << 26) ? PMO_ERR_NOMEM : PMO_ERR_PARSE,
-                              "%s:0: file too large (expected at most 64 MiB)", path);
+                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
                 break;
             }
             buf = bigger;
