@@ -67,32 +67,42 @@ void fc_params_default(fc_params *p)
     p->i_max_A = 46.0;
 }
 
-/* One linear piece of V(I) on [a, b] within [0, i_max]: V = c + s*I. */
+/* The module curve between 0 and i_max_A, cut at the table's breakpoints:
+ * V is linear on each piece [node_A[k], node_A[k+1]]. */
+typedef struct fc_pieces {
+    size_t n_nodes;
+    double node_A[LUT_MAX_POINTS + 2];
+} fc_pieces;
+
+/* One linear piece: V = c_V + s_Ohm * I on [a_A, b_A]. */
 typedef struct fc_piece {
     double a_A, b_A, c_V, s_Ohm;
 } fc_piece;
 
-/* Piece k (0-based) of the module curve cut at the breakpoints inside
- * (0, i_max_A); returns false past the last one. */
-static bool fc_piece_at(const fc_params *p, size_t k, fc_piece *pc)
+static void fc_pieces_init(const fc_params *p, fc_pieces *ps)
 {
     const lut1d *t = &p->v_V_of_i_A;
-    double nodes[LUT_MAX_POINTS + 2];
     size_t n = 0;
-    nodes[n++] = 0.0;
+    ps->node_A[n++] = 0.0;
     for (size_t i = 0; i < t->n; ++i) {
         if (t->x[i] > 0.0 && t->x[i] < p->i_max_A) {
-            nodes[n++] = t->x[i];
+            ps->node_A[n++] = t->x[i];
         }
     }
-    nodes[n++] = p->i_max_A;
-    if (k + 1 >= n) {
+    ps->node_A[n++] = p->i_max_A;
+    ps->n_nodes = n;
+}
+
+/* Piece k (0-based); false past the last one. */
+static bool fc_piece_at(const fc_params *p, const fc_pieces *ps, size_t k, fc_piece *pc)
+{
+    if (k + 1 >= ps->n_nodes) {
         return false;
     }
-    double a = nodes[k];
-    double b = nodes[k + 1];
-    double va = lut1d_eval(t, a, NULL);
-    double vb = lut1d_eval(t, b, NULL);
+    double a = ps->node_A[k];
+    double b = ps->node_A[k + 1];
+    double va = lut1d_eval(&p->v_V_of_i_A, a, NULL);
+    double vb = lut1d_eval(&p->v_V_of_i_A, b, NULL);
     pc->a_A = a;
     pc->b_A = b;
     pc->s_Ohm = (vb - va) / (b - a);
@@ -141,8 +151,10 @@ pmo_status fc_params_validate(const fc_params *p, pmo_err *err)
     }
     /* P(I) = I (c + s I) must increase up to i_max: dP/dI = c + 2 s I > 0 at
      * both ends of every piece (it is linear in I within a piece). */
+    fc_pieces ps;
+    fc_pieces_init(p, &ps);
     fc_piece pc;
-    for (size_t k = 0; fc_piece_at(p, k, &pc); ++k) {
+    for (size_t k = 0; fc_piece_at(p, &ps, k, &pc); ++k) {
         double d_lo = pc.c_V + 2.0 * pc.s_Ohm * pc.a_A;
         double d_hi = pc.c_V + 2.0 * pc.s_Ohm * pc.b_A;
         if (!(d_lo > 0.0) || !(d_hi > 0.0)) {
@@ -178,8 +190,10 @@ double fc_current_for_power_A(const fc_params *p, double p_W)
         return 0.0;
     }
     double q_W = p_W / (double)p->n_fc; /* per module */
+    fc_pieces ps;
+    fc_pieces_init(p, &ps);
     fc_piece pc;
-    for (size_t k = 0; fc_piece_at(p, k, &pc); ++k) {
+    for (size_t k = 0; fc_piece_at(p, &ps, k, &pc); ++k) {
         if (q_W <= pc.b_A * (pc.c_V + pc.s_Ohm * pc.b_A)) {
             /* s I^2 + c I - q = 0; the root written as 2q / (c + sqrt(c^2 + 4 s q))
              * has no cancellation for either sign of s. */
