@@ -248,6 +248,14 @@ static int cfg_append_items(cfg_ctx *c, const char *value)
                          b->section, k->key, sizeof buf - 1);
     }
     memcpy(buf, value, vlen + 1);
+    /* Debian's inih 55 strips inline comments on key lines but not on
+     * continuation lines: cut at a ';' that follows a blank, as inih does */
+    for (size_t i = 1; buf[i] != '\0'; ++i) {
+        if (buf[i] == ';' && isspace((unsigned char)buf[i - 1])) {
+            buf[i] = '\0';
+            break;
+        }
+    }
     char *p = buf;
     while (true) {
         char *comma = strchr(p, ',');
