@@ -17,5 +17,7 @@
 int pmopt_cmd_demand(int argc, char **argv);
 int pmopt_cmd_verify(int argc, char **argv);
 int pmopt_cmd_testproblem(int argc, char **argv);
+int pmopt_cmd_simulate(int argc, char **argv);
+int pmopt_cmd_codegen(int argc, char **argv);
 
 #endif /* PMOPT_CMDS_H */

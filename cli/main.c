@@ -16,6 +16,8 @@ typedef struct pmopt_command {
 static const pmopt_command commands[] = {
     {"demand", pmopt_cmd_demand, "bus load of a drive cycle: energy, mean and peak power"},
     {"verify", pmopt_cmd_verify, "component model checks against the paper's section 4"},
+    {"simulate", pmopt_cmd_simulate, "closed loop of the online controller on plant and cycle"},
+    {"codegen", pmopt_cmd_codegen, "write a parameter file as a C header for the controller"},
     {"testproblem", pmopt_cmd_testproblem, "run NSGA-II on a standard test problem (ZDT, DTLZ, ...)"},
 };
 

@@ -1,0 +1,230 @@
+/*
+ * params_io.c -- read and write the controller parameter file (params_io.h).
+ * The key tables are built from pm.h's field descriptors, so a new field in
+ * the controller needs no change here.
+ */
+#include "params_io.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cfg.h"
+#include "pmo_io.h"
+
+#define PARAMS_SECTION_LEN 64
+#define PARAMS_N_BINDINGS (PM_N_MODES + 4)
+
+typedef struct params_tables {
+    char section[PM_N_MODES][PARAMS_SECTION_LEN];
+    cfg_key row_keys[PM_N_MODES][PM_ROW_WIDTH];
+    cfg_key bounds[6];
+    cfg_key init[2];
+    cfg_key settings[PM_N_SETTINGS];
+    cfg_key prov[1];
+    cfg_binding bind[PARAMS_N_BINDINGS];
+} params_tables;
+
+/* Accepted ranges in the file; pm_params_validate checks the rest. */
+static void field_range(const pm_field_desc *fd, double *lo, double *hi)
+{
+    if (strcmp(fd->unit, "soc") == 0) {
+        *lo = 0.0;
+        *hi = 1.0;
+    } else if (strcmp(fd->key, "powersplit") == 0) {
+        *lo = -100.0;
+        *hi = 100.0;
+    } else if (strcmp(fd->key, "ts_s") == 0) {
+        *lo = 1e-6;
+        *hi = 10.0;
+    } else {
+        *lo = -1e6;
+        *hi = 1e6;
+    }
+}
+
+static cfg_key key_for(const pm_field_desc *fd, size_t offset, bool required)
+{
+    cfg_key k;
+    memset(&k, 0, sizeof k);
+    k.key = fd->key;
+    k.type = CFG_DOUBLE;
+    k.offset = offset;
+    field_range(fd, &k.min, &k.max);
+    k.required = required;
+    k.help = fd->name;
+    return k;
+}
+
+static void build_tables(params_tables *t, pmopt_params_file *pf)
+{
+    memset(t, 0, sizeof *t);
+    size_t nb = 0, nbounds = 0, ninit = 0, nset = 0;
+    for (size_t i = 0; i < PM_N_FIELDS; ++i) {
+        const pm_field_desc *fd = pm_field(i);
+        if (fd->mode != PM_MODE_NONE) {
+            size_t m = (size_t)fd->mode - 1;
+            size_t j = i - m * PM_ROW_WIDTH;
+            t->row_keys[m][j] = key_for(fd, fd->offset - offsetof(pm_params, rows[m]), true);
+        } else if (i >= PM_N_VEC) {
+            t->settings[nset++] = key_for(fd, fd->offset, false);
+        } else if (strstr(fd->key, "_init") != NULL) {
+            t->init[ninit++] = key_for(fd, fd->offset, true);
+        } else {
+            t->bounds[nbounds++] = key_for(fd, fd->offset, true);
+        }
+    }
+    for (size_t m = 0; m < PM_N_MODES; ++m) {
+        snprintf(t->section[m], sizeof t->section[m], "mode.%s",
+                 pm_mode_describe((pm_mode)(m + 1))->name);
+        t->bind[nb++] = (cfg_binding){t->section[m], &pf->params.rows[m], t->row_keys[m],
+                                      PM_ROW_WIDTH, false};
+    }
+    t->bind[nb++] = (cfg_binding){"bounds", &pf->params, t->bounds, nbounds, false};
+    t->bind[nb++] = (cfg_binding){"init", &pf->params, t->init, ninit, false};
+    t->bind[nb++] = (cfg_binding){"settings", &pf->params, t->settings, nset, true};
+    t->prov[0] = (cfg_key){.key = "source",
+                           .type = CFG_STRING,
+                           .offset = offsetof(pmopt_params_file, provenance),
+                           .capacity = PMOPT_PROVENANCE_LEN,
+                           .help = "where the parameter set comes from"};
+    t->bind[nb++] = (cfg_binding){"provenance", pf, t->prov, 1, true};
+}
+
+/* Line of "key" inside "[section]" in 'path' (0 if not found). */
+static size_t find_key_line(const char *path, const char *section, const char *key)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return 0;
+    }
+    char line[1024];
+    size_t n = 0, found = 0;
+    bool in_section = section == NULL;
+    size_t klen = strlen(key);
+    while (fgets(line, sizeof line, fp) != NULL) {
+        ++n;
+        char *s = line;
+        while (*s == ' ' || *s == '\t') {
+            ++s;
+        }
+        if (*s == '[') {
+            char *end = strchr(s, ']');
+            in_section = end != NULL && section != NULL &&
+                         (size_t)(end - s - 1) == strlen(section) &&
+                         strncmp(s + 1, section, (size_t)(end - s - 1)) == 0;
+            continue;
+        }
+        if (in_section && strncmp(s, key, klen) == 0 &&
+            (s[klen] == ' ' || s[klen] == '=' || s[klen] == '\t')) {
+            found = n;
+            break;
+        }
+    }
+    fclose(fp);
+    return found;
+}
+
+pmo_status pmopt_params_read(const char *path, const pm_params *settings_from,
+                             pmopt_params_file *out, pmo_err *err)
+{
+    pmopt_params_file *pf = calloc(1, sizeof *pf);
+    params_tables *t = calloc(1, sizeof *t);
+    pmo_status st = PMO_ERR_NOMEM;
+    if (pf == NULL || t == NULL) {
+        pmo_fail(err, st, "%s: out of memory", path);
+        goto done;
+    }
+    if (settings_from != NULL) {
+        pf->params = *settings_from;
+    } else {
+        pm_params_nonoptimal(&pf->params);
+    }
+    build_tables(t, pf);
+    st = cfg_parse_file(path, t->bind, PARAMS_N_BINDINGS, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    size_t bad = 0;
+    pm_status ps = pm_params_validate(&pf->params, &bad);
+    if (ps != PM_OK) {
+        const pm_field_desc *fd = pm_field(bad);
+        char section[PARAMS_SECTION_LEN];
+        if (fd == NULL) {
+            snprintf(section, sizeof section, "?");
+        } else if (fd->mode != PM_MODE_NONE) {
+            snprintf(section, sizeof section, "mode.%s", pm_mode_describe(fd->mode)->name);
+        } else if (bad >= PM_N_VEC) {
+            snprintf(section, sizeof section, "settings");
+        } else if (strstr(fd->key, "_init") != NULL) {
+            snprintf(section, sizeof section, "init");
+        } else {
+            snprintf(section, sizeof section, "bounds");
+        }
+        size_t line = fd != NULL ? find_key_line(path, section, fd->key) : 0;
+        st = pmo_fail(err, PMO_ERR_PARSE,
+                      "%s:%zu: [%s] %s: %s (expected i_bat_min_A <= i_bat_max_A, positive rate "
+                      "limits, b_min < b_max, sc_min <= sc_opt_low < sc_opt_high <= sc_max)",
+                      path, line != 0 ? line : 1, section, fd != NULL ? fd->key : "?",
+                      pm_status_str(ps));
+        goto done;
+    }
+    *out = *pf;
+    st = PMO_OK;
+done:
+    free(t);
+    free(pf);
+    return st;
+}
+
+/* Strings in the provenance line cannot contain a newline (it would end the
+ * INI value): replace control characters by blanks. */
+static void write_clean(FILE *fp, const char *s)
+{
+    for (; *s != '\0'; ++s) {
+        unsigned char c = (unsigned char)*s;
+        fputc(c < 0x20 || c == 0x7f ? ' ' : c, fp);
+    }
+}
+
+pmo_status pmopt_params_write(const char *path, const pmopt_params_file *pf, pmo_err *err)
+{
+    pmo_atomic_file f;
+    pmo_status st = pmo_atomic_open(&f, path, err);
+    if (st != PMO_OK) {
+        return st;
+    }
+    fprintf(f.fp, "; pmopt controller parameters (pm.h): one [mode.*] row per mode,\n"
+                  "; the mode-independent boundaries and the initial SoCs.\n");
+    if (pf->provenance[0] != '\0') {
+        fprintf(f.fp, "[provenance]\nsource = ");
+        write_clean(f.fp, pf->provenance);
+        fprintf(f.fp, "\n");
+    }
+    char prev[PARAMS_SECTION_LEN] = "";
+    char section[PARAMS_SECTION_LEN];
+    for (size_t i = 0; i < PM_N_FIELDS; ++i) {
+        const pm_field_desc *fd = pm_field(i);
+        if (fd->mode != PM_MODE_NONE) {
+            snprintf(section, sizeof section, "mode.%s", pm_mode_describe(fd->mode)->name);
+        } else if (i >= PM_N_VEC) {
+            snprintf(section, sizeof section, "settings");
+        } else if (strstr(fd->key, "_init") != NULL) {
+            snprintf(section, sizeof section, "init");
+        } else {
+            snprintf(section, sizeof section, "bounds");
+        }
+        if (strcmp(section, prev) != 0) {
+            snprintf(prev, sizeof prev, "%s", section);
+            fprintf(f.fp, "\n[%s]\n", section);
+            if (fd->mode != PM_MODE_NONE) {
+                fprintf(f.fp, "; %s: %s\n", pm_mode_describe(fd->mode)->condition,
+                        pm_mode_describe(fd->mode)->intent);
+            }
+        }
+        double v;
+        memcpy(&v, (const char *)&pf->params + fd->offset, sizeof v);
+        fprintf(f.fp, "%s = %.17g\n", fd->key, v);
+    }
+    return pmo_atomic_commit(&f, err);
+}
