@@ -126,7 +126,8 @@ void bat_params_default(bat_params *p)
 pmo_status bat_params_resolve(bat_params *p, pmo_err *err)
 {
     if (!isfinite(p->capacity_cfg_As) || p->capacity_cfg_As < 0.0) {
-        return pmo_fail(err, PMO_ERR_RANGE, "bat_params_resolve: capacity_cfg_As=%g (expected >= 0)",
+        return pmo_fail(err, PMO_ERR_RANGE,
+                        "bat_params_resolve: capacity_cfg_As=%g (expected >= 0)",
                         p->capacity_cfg_As);
     }
     if (p->capacity_cfg_As > 0.0) {
@@ -150,7 +151,8 @@ pmo_status bat_params_resolve(bat_params *p, pmo_err *err)
 static pmo_status bat_check_positive(const char *name, double v, bool allow_zero, pmo_err *err)
 {
     if (!isfinite(v)) {
-        return pmo_fail(err, PMO_ERR_NONFINITE, "bat_params_validate: %s=%g is not finite", name, v);
+        return pmo_fail(err, PMO_ERR_NONFINITE, "bat_params_validate: %s=%g is not finite", name,
+                        v);
     }
     if (allow_zero ? v < 0.0 : !(v > 0.0)) {
         return pmo_fail(err, PMO_ERR_RANGE, "bat_params_validate: %s=%g (expected %s 0)", name, v,
@@ -204,7 +206,8 @@ pmo_status bat_params_validate(const bat_params *p, pmo_err *err)
     }
     if (!(g->y[0] > 0.0) || !lut1d_is_increasing(g)) {
         return pmo_fail(err, PMO_ERR_RANGE,
-                        "bat_params_validate: ocv_V_of_soc must be positive and strictly increasing");
+                        "bat_params_validate: ocv_V_of_soc must be positive and strictly "
+                        "increasing");
     }
     return PMO_OK;
 }

@@ -145,7 +145,8 @@ pmo_status fc_params_validate(const fc_params *p, pmo_err *err)
     for (size_t i = 0; i < ep->n; ++i) {
         if (!(ep->y[i] > 0.0 && ep->y[i] <= 1.0)) {
             return pmo_fail(err, PMO_ERR_RANGE,
-                            "fc_params_validate: eta_of_p_frac point %zu: eta=%g (expected 0 < eta <= 1)",
+                            "fc_params_validate: eta_of_p_frac point %zu: eta=%g "
+                            "(expected 0 < eta <= 1)",
                             i + 1, ep->y[i]);
         }
     }

@@ -194,7 +194,7 @@ typedef struct bat_pulse_run {
     double worst_tau_ts_s;
     double worst_tau_tl_s;
     bool fit_failed;
-    size_t n_rests;       /* rests measured so far (the worst-case fields are set after the first) */
+    size_t n_rests;       /* rests measured so far (worst-case fields set from the first) */
     pmo_atomic_file csv;
     bool csv_open;
     size_t n_samples;
@@ -370,8 +370,9 @@ pmo_status plant_checks_battery_pulse(const bat_params *p, const char *out_dir,
         return st;
     }
     /* energy lost = energy in at the terminals - change of stored energy */
-    double lost_J = r->e_in_J - (bat_stored_J(p, &r->s, start.soc) - bat_stored_J(p, &start, start.soc));
-    double nan = r->fit_failed ? NAN : 0.0;
+    double lost_J =
+        r->e_in_J - (bat_stored_J(p, &r->s, start.soc) - bat_stored_J(p, &start, start.soc));
+    double fit_nan_V = r->fit_failed ? NAN : 0.0; /* a failed fit fails its checks */
     struct {
         const char *name;
         double measured, expected, tol;
@@ -382,11 +383,11 @@ pmo_status plant_checks_battery_pulse(const bat_params *p, const char *out_dir,
         {"battery_pulse_level_err", r->worst_level, 0.0, 1e-9, false, ""},
         {"battery_pulse_jump_V", r->worst_jump_V, p->r_s_Ohm * BAT_PULSE_I_A, 0.01, true, "V"},
         {"battery_pulse_relax_nonmonotone", (double)r->nonmonotone, 0.0, 0.0, false, ""},
-        {"battery_pulse_relax_target_V", r->worst_target_V + nan, 0.0, 5e-3, false, "V"},
-        {"battery_pulse_tau_ts_s", r->worst_tau_ts_s + nan, p->r_ts_Ohm * p->c_ts_F, 0.05, true,
-         "s"},
-        {"battery_pulse_tau_tl_s", r->worst_tau_tl_s + nan, p->r_tl_Ohm * p->c_tl_F, 0.05, true,
-         "s"},
+        {"battery_pulse_relax_target_V", r->worst_target_V + fit_nan_V, 0.0, 5e-3, false, "V"},
+        {"battery_pulse_tau_ts_s", r->worst_tau_ts_s + fit_nan_V, p->r_ts_Ohm * p->c_ts_F, 0.05,
+         true, "s"},
+        {"battery_pulse_tau_tl_s", r->worst_tau_tl_s + fit_nan_V, p->r_tl_Ohm * p->c_tl_F, 0.05,
+         true, "s"},
         {"battery_pulse_energy_lost_J", lost_J, r->e_loss_J, 0.01, true, "J"},
         {"battery_pulse_energy_lost_positive", lost_J > 0.0 ? 1.0 : 0.0, 1.0, 0.0, false, ""},
     };

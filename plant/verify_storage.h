@@ -59,6 +59,7 @@
  * differences, then linear least squares for the asymptote), not from the
  * parameters.  With 'out_dir' non-NULL writes out_dir/battery_pulse.csv
  * (t_s,i_A,u_bat_V,soc,u_ocv_V,u_ts_V,u_tl_V, every 5 s and at each switch).
+ * 'out_dir' must exist; files are written atomically (pmo_io.h).
  * A failed check is not an error (PMO_OK, pass = false).  Errors: invalid
  * params, NULL list, a full list (PMO_ERR_RANGE), file I/O (PMO_ERR_IO). */
 pmo_status plant_checks_battery_pulse(const bat_params *p, const char *out_dir,

@@ -338,7 +338,8 @@ static void battery_pulse_checks_pass(void **state)
     assert_true(pmo_near(find_check(&list, "battery_pulse_soc_gain")->measured, 0.8, 1e-9, 0));
     assert_true(pmo_near(find_check(&list, "battery_pulse_tau_ts_s")->measured, 33.0, 0.05, 0));
     assert_true(pmo_near(find_check(&list, "battery_pulse_tau_tl_s")->measured, 223.0, 0.05, 0));
-    assert_true(pmo_near(find_check(&list, "battery_pulse_jump_V")->measured, 25.0 * 0.1524, 1e-3, 0));
+    assert_true(
+        pmo_near(find_check(&list, "battery_pulse_jump_V")->measured, 25.0 * 0.1524, 1e-3, 0));
     /* the trace exists and has the header the plots use */
     char path[600];
     snprintf(path, sizeof path, "%s/battery_pulse.csv", dir);
