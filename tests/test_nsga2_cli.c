@@ -1,0 +1,251 @@
+/*
+ * test_nsga2_cli.c -- 'pmopt testproblem' end to end through the shell
+ * ($PMOPT, default build/pmopt): the front CSV (header, %.17g values that
+ * round-trip, rows sorted and mutually non-dominated, count = reported
+ * front size), the same file for 1 and 2 threads, checkpoint + resume giving
+ * the same file as an uninterrupted run, and bad input: exit 2, one line on
+ * stderr, no output file, the checkpoint left as it was.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "nsga2.h"
+
+#define CAP 65536
+
+static char tmpdir[256];
+
+typedef struct result {
+    int rc;
+    char out[CAP];
+    char err[CAP];
+} result;
+
+static void slurp(const char *path, char *buf, size_t cap)
+{
+    buf[0] = '\0';
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return;
+    }
+    const size_t n = fread(buf, 1, cap - 1, fp);
+    buf[n] = '\0';
+    fclose(fp);
+}
+
+static bool exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Runs "$PMOPT testproblem ARGS" (ARGS may use @ for the temp directory). */
+static void run(const char *args, result *r)
+{
+    const char *pmopt = getenv("PMOPT");
+    if (pmopt == NULL || pmopt[0] == '\0') {
+        pmopt = "build/pmopt";
+    }
+    char expanded[2048];
+    size_t w = 0;
+    for (const char *p = args; *p != '\0' && w + 300 < sizeof expanded; ++p) {
+        if (*p == '@') {
+            w += (size_t)snprintf(expanded + w, sizeof expanded - w, "%s", tmpdir);
+        } else {
+            expanded[w++] = *p;
+        }
+    }
+    expanded[w] = '\0';
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "%s testproblem %s >%s/stdout 2>%s/stderr", pmopt, expanded, tmpdir,
+             tmpdir);
+    const int st = system(cmd);
+    assert_true(st != -1 && WIFEXITED(st));
+    r->rc = WEXITSTATUS(st);
+    char path[512];
+    snprintf(path, sizeof path, "%s/stdout", tmpdir);
+    slurp(path, r->out, sizeof r->out);
+    snprintf(path, sizeof path, "%s/stderr", tmpdir);
+    slurp(path, r->err, sizeof r->err);
+}
+
+static void file_path(char *buf, size_t cap, const char *name)
+{
+    snprintf(buf, cap, "%s/%s", tmpdir, name);
+}
+
+static size_t count_lines(const char *s)
+{
+    size_t n = 0;
+    for (; *s != '\0'; ++s) {
+        n += *s == '\n';
+    }
+    return n;
+}
+
+static void front_csv_is_complete(void **state)
+{
+    (void)state;
+    static result r;
+    run("zdt1 --pop 24 --generations 30 --seed 5 --threads 1 --out @/z1.csv", &r);
+    assert_int_equal(r.rc, 0);
+    assert_string_equal(r.err, "");
+    const char *fs = strstr(r.out, "front=");
+    assert_non_null(fs);
+    const size_t front = (size_t)strtoul(fs + 6, NULL, 10);
+    assert_true(front > 0 && front <= 24);
+    assert_non_null(strstr(r.out, "evaluations=744"));
+    assert_non_null(strstr(r.out, "hypervolume="));
+    char path[512];
+    file_path(path, sizeof path, "z1.csv");
+    static char csv[CAP];
+    slurp(path, csv, sizeof csv);
+    assert_true(strncmp(csv, "f1,f2\n", 6) == 0);
+    assert_int_equal(count_lines(csv), front + 1);
+    double f[48];
+    const char *p = csv + 6;
+    for (size_t i = 0; i < front; ++i) {
+        char *end;
+        f[2 * i] = strtod(p, &end);
+        assert_true(*end == ',');
+        f[2 * i + 1] = strtod(end + 1, &end);
+        assert_true(*end == '\n');
+        p = end + 1;
+        if (i > 0) {
+            assert_true(f[2 * i - 2] <= f[2 * i]);
+        }
+        for (size_t j = 0; j < i; ++j) {
+            assert_int_equal(nsga2_cdominates(f + 2 * j, 0, f + 2 * i, 0, 2), 0);
+        }
+    }
+    /* two threads: the same bytes */
+    run("ZDT1 --pop 24 --generations 30 --seed 5 --threads 2 --out @/z2.csv", &r);
+    assert_int_equal(r.rc, 0);
+    file_path(path, sizeof path, "z2.csv");
+    static char csv2[CAP];
+    slurp(path, csv2, sizeof csv2);
+    assert_string_equal(csv, csv2);
+    /* three objectives */
+    run("DTLZ2 --pop 12 --generations 3 --out=@/d.csv", &r);
+    assert_int_equal(r.rc, 0);
+    file_path(path, sizeof path, "d.csv");
+    slurp(path, csv, sizeof csv);
+    assert_true(strncmp(csv, "f1,f2,f3\n", 9) == 0);
+    run("--help", &r);
+    assert_int_equal(r.rc, 0);
+    assert_non_null(strstr(r.out, "ZDT6"));
+}
+
+static void bad_arguments_exit_2(void **state)
+{
+    (void)state;
+    static const char *cases[] = {
+        "ZDT1 --pop 7 --out @/bad.csv",
+        "ZDT1 --pop 2 --out @/bad.csv",
+        "ZDT9 --out @/bad.csv",
+        "ZDT1",
+        "--out @/bad.csv",
+        "ZDT1 --seed abc --out @/bad.csv",
+        "ZDT1 --threads 0 --out @/bad.csv",
+        "ZDT1 --generations -3 --out @/bad.csv",
+        "ZDT1 --frobnicate --out @/bad.csv",
+        "ZDT1 ZDT2 --out @/bad.csv",
+        "ZDT1 --out @/no/such/dir/bad.csv",
+        "ZDT1 --resume @/missing.ckpt --out @/bad.csv",
+    };
+    char path[512];
+    file_path(path, sizeof path, "bad.csv");
+    static result r;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        run(cases[i], &r);
+        if (r.rc != 2 || count_lines(r.err) != 1 || r.out[0] != '\0') {
+            fail_msg("'%s': rc %d, stderr '%s', stdout '%s'", cases[i], r.rc, r.err, r.out);
+        }
+        assert_false(exists(path));
+    }
+}
+
+static void checkpoint_resume_and_bad_checkpoints(void **state)
+{
+    (void)state;
+    static result r;
+    char path[512], ck[512];
+    static char a[CAP], b[CAP], ckpt[CAP], after[CAP];
+    run("ZDT2 --pop 16 --generations 20 --seed 8 --out @/full.csv", &r);
+    assert_int_equal(r.rc, 0);
+    run("ZDT2 --pop 16 --generations 8 --seed 8 --checkpoint @/c.ckpt --out @/part.csv", &r);
+    assert_int_equal(r.rc, 0);
+    file_path(ck, sizeof ck, "c.ckpt");
+    slurp(ck, ckpt, sizeof ckpt);
+    assert_true(strncmp(ckpt, "pmopt-nsga2-checkpoint 1\n", 25) == 0);
+    /* resume to 20 generations: the same front as the uninterrupted run */
+    run("ZDT2 --pop 16 --generations 20 --seed 8 --resume @/c.ckpt --checkpoint @/c2.ckpt "
+        "--out @/resumed.csv", &r);
+    assert_int_equal(r.rc, 0);
+    assert_non_null(strstr(r.out, "generations=20 "));
+    file_path(path, sizeof path, "full.csv");
+    slurp(path, a, sizeof a);
+    file_path(path, sizeof path, "resumed.csv");
+    slurp(path, b, sizeof b);
+    assert_string_equal(a, b);
+    /* a truncated checkpoint, another problem, another population size:
+     * exit 2, one line naming the file, no output, checkpoint untouched */
+    char bad[512];
+    file_path(bad, sizeof bad, "t.ckpt");
+    FILE *fp = fopen(bad, "wb");
+    assert_non_null(fp);
+    fwrite(ckpt, 1, strlen(ckpt) / 3, fp);
+    fclose(fp);
+    static const char *cases[] = {
+        "ZDT2 --pop 16 --resume @/t.ckpt --out @/x.csv",
+        "ZDT3 --pop 16 --resume @/c.ckpt --out @/x.csv",
+        "ZDT4 --pop 16 --resume @/c.ckpt --out @/x.csv",
+        "ZDT2 --pop 20 --resume @/c.ckpt --out @/x.csv",
+    };
+    file_path(path, sizeof path, "x.csv");
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        run(cases[i], &r);
+        if (r.rc != 2 || count_lines(r.err) != 1 || strstr(r.err, ".ckpt") == NULL) {
+            fail_msg("'%s': rc %d, stderr '%s'", cases[i], r.rc, r.err);
+        }
+        assert_false(exists(path));
+        slurp(ck, after, sizeof after);
+        assert_string_equal(ckpt, after);
+    }
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/test_nsga2_cli.XXXXXX");
+    return mkdtemp(tmpdir) == NULL ? -1 : 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(front_csv_is_complete),
+        cmocka_unit_test(bad_arguments_exit_2),
+        cmocka_unit_test(checkpoint_resume_and_bad_checkpoints),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
