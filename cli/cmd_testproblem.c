@@ -1,16 +1,21 @@
 /*
  * cmd_testproblem.c -- 'pmopt testproblem NAME --pop N --generations G
- * --seed S [--threads T] --out FRONT.csv [--checkpoint FILE] [--resume FILE]':
+ * --seed S [--threads T] --out FRONT.csv [--checkpoint FILE] [--resume FILE]
+ * [--init X.csv]':
  * runs NSGA-II (nsga2/nsga2.h) on a standard test problem
  * (nsga2/nsga2_problems.h) and writes the final feasible non-dominated front
  * as CSV, header "f1,f2[,f3]", one row per solution sorted by f1, every value
  * with %.17g (round-trips), written atomically.  Prints a short summary on
  * stdout: evaluations, front size, hypervolume w.r.t. 1.1 in every
  * objective, and the HV of the true front for scale.
+ * --init seeds the initial population (warm start) with the rows of X.csv
+ * (n_var comma-separated values per row, an optional header line, at most N
+ * rows); the rest is random.
  * Ctrl-C stops after the current generation; the front so far is written
  * and the exit status is 1.
  * Bad input: one line on stderr, exit 2, nothing written.
  */
+#include <math.h>
 #include <omp.h>
 #include <signal.h>
 #include <stdint.h>
@@ -49,7 +54,7 @@ static void tp_usage(FILE *out)
     fprintf(out,
             "usage: pmopt testproblem NAME --out FRONT.csv [--pop N] [--generations G]\n"
             "                         [--seed S] [--threads T] [--checkpoint FILE]\n"
-            "                         [--resume FILE]\n\n"
+            "                         [--resume FILE] [--init X.csv]\n\n"
             "Runs NSGA-II (SBX eta_c 20, pc 0.9, polynomial mutation eta_m 20, pm 1/n_var)\n"
             "on a standard test problem and writes the final non-dominated front.\n\n"
             "  NAME               one of:");
@@ -65,7 +70,9 @@ static void tp_usage(FILE *out)
             "  --threads T        evaluation threads (default: all cores)\n"
             "  --checkpoint FILE  rewrite FILE atomically after every generation\n"
             "  --resume FILE      continue the run saved in FILE (same NAME, --pop);\n"
-            "                     keeps checkpointing to FILE unless --checkpoint says else\n\n"
+            "                     keeps checkpointing to FILE unless --checkpoint says else\n"
+            "  --init X.csv       warm start: rows of n_var values (optional header line),\n"
+            "                     at most N rows, within the bounds; the rest is random\n\n"
             "Prints evaluations, front size and hypervolume (reference 1.1 in every objective).\n"
             "Ctrl-C stops after the current generation and writes the front so far (exit 1).\n"
             "Exit status: 0 ok, 1 interrupted or run failed, 2 bad input (nothing written).\n");
@@ -90,7 +97,7 @@ static int tp_row_cmp(const void *a, const void *b)
 }
 
 typedef struct tp_args {
-    const char *name, *out, *checkpoint, *resume;
+    const char *name, *out, *checkpoint, *resume, *init;
     size_t pop, generations, threads;
     uint64_t seed;
 } tp_args;
@@ -120,6 +127,11 @@ static int tp_parse(int argc, char **argv, tp_args *a)
                 return pmopt_cli_usage_error(TP_CMD, "--resume needs a FILE");
             }
             a->resume = value;
+        } else if (pmopt_cli_option(argc, argv, &i, "--init", &value)) {
+            if (value == NULL || value[0] == '\0') {
+                return pmopt_cli_usage_error(TP_CMD, "--init needs an X.csv");
+            }
+            a->init = value;
         } else if (pmopt_cli_option(argc, argv, &i, "--pop", &value)) {
             if (pmopt_cli_parse_size("--pop", value, 4, (size_t)1 << 24, &a->pop, &err) != PMO_OK) {
                 return pmopt_cli_usage_error(TP_CMD, "%s", err.msg);
@@ -158,11 +170,91 @@ static int tp_parse(int argc, char **argv, tp_args *a)
     if (nsga2_testproblem_find(a->name) == NULL) {
         return pmopt_cli_usage_error(TP_CMD, "unknown problem '%s'", a->name);
     }
+    if (a->init != NULL && a->resume != NULL) {
+        return pmopt_cli_usage_error(TP_CMD, "--init and --resume exclude each other");
+    }
     if ((a->checkpoint != NULL && strcmp(a->checkpoint, a->out) == 0) ||
         (a->resume != NULL && strcmp(a->resume, a->out) == 0)) {
         return pmopt_cli_usage_error(TP_CMD, "--out must differ from the checkpoint file");
     }
     return PMOPT_EXIT_OK;
+}
+
+/* Reads the warm-start rows of 'path' into rows[max_rows * n_var]; a first
+ * line that does not start with a number is a header.  Errors name
+ * "PATH:LINE". */
+static pmo_status tp_read_init(const char *path, size_t n_var, size_t max_rows, double *rows,
+                               size_t *n_rows, pmo_err *err)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO, "%s: cannot read", path);
+    }
+    char line[8192];
+    size_t line_no = 0;
+    size_t n = 0;
+    pmo_status st = PMO_OK;
+    while (st == PMO_OK && fgets(line, sizeof line, fp) != NULL) {
+        ++line_no;
+        if (strchr(line, '\n') == NULL && !feof(fp)) {
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: line too long", path, line_no);
+            break;
+        }
+        const char *p = line;
+        while (*p == ' ' || *p == '\t') {
+            ++p;
+        }
+        if (*p == '\n' || *p == '\r' || *p == '\0') {
+            continue;
+        }
+        char *end;
+        double v = strtod(p, &end);
+        if (end == p) {
+            if (line_no == 1) {
+                continue; /* header */
+            }
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: not a number", path, line_no);
+            break;
+        }
+        if (n >= max_rows) {
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: more than --pop %zu rows", path, line_no,
+                          max_rows);
+            break;
+        }
+        for (size_t k = 0; k < n_var; ++k) {
+            if (k > 0) {
+                if (*end != ',') {
+                    st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: %zu values, expected %zu", path,
+                                  line_no, k, n_var);
+                    break;
+                }
+                p = end + 1;
+                v = strtod(p, &end);
+                if (end == p) {
+                    st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: value %zu is not a number", path,
+                                  line_no, k + 1);
+                    break;
+                }
+            }
+            if (!isfinite(v)) {
+                st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: value %zu is not finite", path,
+                              line_no, k + 1);
+                break;
+            }
+            rows[n * n_var + k] = v;
+        }
+        while (st == PMO_OK && (*end == ' ' || *end == '\t' || *end == '\r')) {
+            ++end;
+        }
+        if (st == PMO_OK && *end != '\n' && *end != '\0') {
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: more than %zu values", path, line_no,
+                          n_var);
+        }
+        ++n;
+    }
+    fclose(fp);
+    *n_rows = n;
+    return st;
 }
 
 /* Writes the front (sorted rows) into the open atomic file and commits. */
@@ -215,6 +307,27 @@ int pmopt_cmd_testproblem(int argc, char **argv)
         nsga2_destroy(run);
         fprintf(stderr, "pmopt %s: %s\n", TP_CMD, err.msg);
         return PMOPT_EXIT_INPUT;
+    }
+    if (a.init != NULL) {
+        double *rows0 = malloc(a.pop * tp->n_var * sizeof *rows0);
+        size_t n0 = 0;
+        pmo_status ist = rows0 == NULL ? pmo_fail(&err, PMO_ERR_NOMEM, "out of memory")
+                                       : tp_read_init(a.init, tp->n_var, a.pop, rows0, &n0, &err);
+        if (ist == PMO_OK) {
+            /* validates every row (bounds, finiteness) before writing anything */
+            ist = nsga2_init(run, rows0, n0, &err);
+            if (ist != PMO_OK) {
+                char msg[PMO_ERR_MSG_LEN];
+                snprintf(msg, sizeof msg, "%s", err.msg);
+                pmo_fail(&err, ist, "%s: %s", a.init, msg);
+            }
+        }
+        free(rows0);
+        if (ist != PMO_OK) {
+            nsga2_destroy(run);
+            fprintf(stderr, "pmopt %s: %s\n", TP_CMD, err.msg);
+            return PMOPT_EXIT_INPUT;
+        }
     }
     /* Open the output first, so that an unwritable path fails before the run. */
     pmo_atomic_file af;

@@ -3,8 +3,9 @@
  * ($PMOPT, default build/pmopt): the front CSV (header, %.17g values that
  * round-trip, rows sorted and mutually non-dominated, count = reported
  * front size), the same file for 1 and 2 threads, checkpoint + resume giving
- * the same file as an uninterrupted run, and bad input: exit 2, one line on
- * stderr, no output file, the checkpoint left as it was.
+ * the same file as an uninterrupted run, warm start from a file, and bad
+ * input: exit 2, one line on stderr, no output file, the checkpoint left as
+ * it was.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
@@ -225,6 +226,46 @@ static void checkpoint_resume_and_bad_checkpoints(void **state)
     }
 }
 
+static void write_text(const char *name, const char *text)
+{
+    char path[512];
+    file_path(path, sizeof path, name);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+static void warm_start_file(void **state)
+{
+    (void)state;
+    static result r;
+    char path[512];
+    file_path(path, sizeof path, "w.csv");
+    /* CONSTR: the true-front point x = (1, 0) -> f = (1, 1) survives */
+    write_text("good.csv", "x1,x2\n1,0\n0.5,3\n");
+    run("CONSTR --pop 8 --generations 0 --init @/good.csv --out @/w.csv", &r);
+    assert_int_equal(r.rc, 0);
+    static char csv[CAP];
+    slurp(path, csv, sizeof csv);
+    assert_non_null(strstr(csv, "\n1,1\n"));
+    remove(path);
+    static const char *bad[] = {"x1,x2\n1,0,3\n", "x1,x2\n1\n", "0.05,1\n", "1,nan\n",
+                                "1,0\n1,0\n1,0\n1,0\n1,0\n", "1,zero\n"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        write_text("bad_init.csv", bad[i]);
+        run("CONSTR --pop 4 --generations 2 --init @/bad_init.csv --out @/w.csv"
+            " --checkpoint @/w.ckpt", &r);
+        if (r.rc != 2 || count_lines(r.err) != 1 || strstr(r.err, "bad_init.csv") == NULL) {
+            fail_msg("init '%s': rc %d, stderr '%s'", bad[i], r.rc, r.err);
+        }
+        assert_false(exists(path));
+        file_path(path, sizeof path, "w.ckpt");
+        assert_false(exists(path));
+        file_path(path, sizeof path, "w.csv");
+    }
+}
+
 static int setup(void **state)
 {
     (void)state;
@@ -246,6 +287,7 @@ int main(void)
         cmocka_unit_test(front_csv_is_complete),
         cmocka_unit_test(bad_arguments_exit_2),
         cmocka_unit_test(checkpoint_resume_and_bad_checkpoints),
+        cmocka_unit_test(warm_start_file),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
