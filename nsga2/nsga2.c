@@ -505,6 +505,7 @@ pmo_status nsga2_step(nsga2_run *run, pmo_err *err)
 pmo_status nsga2_solve(nsga2_run *run, pmo_err *err)
 {
     pmo_status st = PMO_OK;
+    run->stopped = false;
     if (!run->initialised) {
         st = nsga2_init(run, NULL, 0, err);
     }

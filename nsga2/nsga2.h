@@ -103,6 +103,8 @@ typedef struct nsga2_settings {
     void *progress_user;
 } nsga2_settings;
 
+/* The run: opaque; driven by one thread at a time (the evaluations inside a
+ * step are the only parallel part). */
 typedef struct nsga2_run nsga2_run;
 
 /* Fills 's' with the defaults above for a problem with 'n_var' variables:
@@ -142,8 +144,9 @@ pmo_status nsga2_resume(nsga2_run *run, const char *path, pmo_err *err);
 pmo_status nsga2_step(nsga2_run *run, pmo_err *err);
 
 /* Steps until settings.generations or until the progress callback asks to
- * stop (then nsga2_stopped() is true).  Calls nsga2_init(run, NULL, 0) first
- * when neither init nor resume was called. */
+ * stop (then nsga2_stopped() is true; calling solve again continues).
+ * Calls nsga2_init(run, NULL, 0) first when neither init nor resume was
+ * called. */
 pmo_status nsga2_solve(nsga2_run *run, pmo_err *err);
 
 /* Getters (valid after init/resume; pointers live until destroy and change
