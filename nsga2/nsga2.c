@@ -311,8 +311,7 @@ static void survive(nsga2_run *r)
 {
     const size_t N = r->set.pop_size;
     const size_t n2 = 2 * N;
-    const size_t n_fronts = rank_and_crowd(r, n2);
-    (void)n_fronts;
+    rank_and_crowd(r, n2);
     /* order[] is grouped by front; take whole fronts, then the best crowded
      * part of the first front that does not fit. */
     size_t taken = 0;
