@@ -292,6 +292,45 @@ static void hypervolume_closed_forms(void **state)
     assert_int_equal(nsga2_hypervolume(p1, 1, 1, r1, &hv, &err), PMO_ERR_ARG);
 }
 
+/* Integer points in [0, 8)^d with reference 8: the exact HV is the number
+ * of unit cells [c, c+1)^d with some point <= c, counted one by one. */
+static void hypervolume_matches_cell_count(void **state)
+{
+    (void)state;
+    nsga2_rng r;
+    nsga2_rng_seed(&r, 99);
+    const double ref[3] = {8, 8, 8};
+    double f[40 * 3];
+    for (size_t trial = 0; trial < 30; ++trial) {
+        const size_t d = 2 + trial % 2;
+        const size_t n = 1 + nsga2_rng_below(&r, 40);
+        for (size_t i = 0; i < n * d; ++i) {
+            f[i] = (double)nsga2_rng_below(&r, 9); /* 8 = on the reference: no volume */
+        }
+        size_t cells = 0;
+        const size_t nz = d == 3 ? 8 : 1;
+        for (size_t cx = 0; cx < 8; ++cx) {
+            for (size_t cy = 0; cy < 8; ++cy) {
+                for (size_t cz = 0; cz < nz; ++cz) {
+                    const double c[3] = {(double)cx, (double)cy, (double)cz};
+                    bool covered = false;
+                    for (size_t i = 0; i < n && !covered; ++i) {
+                        bool le = true;
+                        for (size_t m = 0; m < d; ++m) {
+                            le = le && f[i * d + m] <= c[m];
+                        }
+                        covered = le;
+                    }
+                    cells += covered;
+                }
+            }
+        }
+        double hv;
+        assert_int_equal(nsga2_hypervolume(f, n, d, ref, &hv, NULL), PMO_OK);
+        assert_true(pmo_near(hv, (double)cells, 0, 0)); /* sums of integers: exact */
+    }
+}
+
 static void igd_closed_form(void **state)
 {
     (void)state;
@@ -819,6 +858,7 @@ int main(void)
         cmocka_unit_test(sort_matches_brute_force),
         cmocka_unit_test(crowding_both_extremes_infinite),
         cmocka_unit_test(hypervolume_closed_forms),
+        cmocka_unit_test(hypervolume_matches_cell_count),
         cmocka_unit_test(igd_closed_form),
         cmocka_unit_test(operators_stay_in_bounds),
         cmocka_unit_test(bad_settings_rejected),
