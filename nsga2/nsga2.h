@@ -19,7 +19,7 @@
  *      by Pareto dominance), whole fronts are kept, the last one by descending
  *      crowding distance.  Crowding gives +inf to BOTH extremes of every
  *      objective.  Two objectives: O(N log N) sort; more: efficient
- *      non-dominated sort (sequential search), O(M N^2) worst case.
+ *      non-dominated sort (binary search over fronts), O(M N^2) worst case.
  *
  * Reproducibility: every random number is drawn by the calling thread from
  * the xoshiro256** generator stored in the run object; the evaluations are
