@@ -54,6 +54,17 @@ static const cfg_key pmopt_sim_keys[] = {
 };
 static const size_t pmopt_sim_n_keys = sizeof pmopt_sim_keys / sizeof pmopt_sim_keys[0];
 
+static const cfg_key pmopt_objective_keys[] = {
+    {"f1", CFG_STRING, offsetof(pmopt_objective, f1), 0, 0, false, 0, 0, 0, 16,
+     "first objective: j_fc (fuel-cell energy, eq 50) or h2 (hydrogen mass, eq 49)"},
+    {"alpha", CFG_DOUBLE, offsetof(pmopt_objective, alpha), 0.0, 1e6, false, 0, 0, 0, 0,
+     "weight of |dSoC_bat| in the second objective (eq 52)"},
+    {"beta", CFG_DOUBLE, offsetof(pmopt_objective, beta), 0.0, 1e6, false, 0, 0, 0, 0,
+     "weight of |dSoC_sc| in the second objective (eq 53)"},
+};
+static const size_t pmopt_objective_n_keys =
+    sizeof pmopt_objective_keys / sizeof pmopt_objective_keys[0];
+
 /* ---- validate adapters (no function-pointer casts) ---- */
 
 static pmo_status pmopt_validate_none(const void *params, pmo_err *err)
@@ -73,6 +84,35 @@ static pmo_status pmopt_validate_cycle(const void *params, pmo_err *err)
     const pmopt_cycle_spec *c = params;
     if (c->source[0] == '\0') {
         return pmo_fail(err, PMO_ERR_RANGE, "source is empty (expected nedc or a CSV path)");
+    }
+    return PMO_OK;
+}
+
+static pmo_status pmopt_validate_battery(const void *params, pmo_err *err)
+{
+    return bat_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_supercap(const void *params, pmo_err *err)
+{
+    return sc_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_fuelcell(const void *params, pmo_err *err)
+{
+    return fc_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_dcdc(const void *params, pmo_err *err)
+{
+    return dcdc_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_objective(const void *params, pmo_err *err)
+{
+    const pmopt_objective *o = params;
+    if (strcmp(o->f1, "j_fc") != 0 && strcmp(o->f1, "h2") != 0) {
+        return pmo_fail(err, PMO_ERR_RANGE, "f1 = %s (expected j_fc or h2)", o->f1);
     }
     return PMO_OK;
 }
@@ -105,6 +145,22 @@ static const pmopt_section pmopt_sections[] = {
      pmopt_validate_cycle},
     {"sim", offsetof(pmopt_config, sim), pmopt_sim_keys, &pmopt_sim_n_keys, true,
      pmopt_validate_none},
+    {"battery", offsetof(pmopt_config, plant.bat), bat_cfg_keys, &bat_cfg_n_keys, true,
+     pmopt_validate_battery},
+    {"supercap", offsetof(pmopt_config, plant.sc), sc_cfg_keys, &sc_cfg_n_keys, true,
+     pmopt_validate_supercap},
+    {"fuelcell", offsetof(pmopt_config, plant.fc), fc_cfg_keys, &fc_cfg_n_keys, true,
+     pmopt_validate_fuelcell},
+    {"dcdc_fc", offsetof(pmopt_config, plant.dcdc_fc), dcdc_cfg_keys, &dcdc_cfg_n_keys, true,
+     pmopt_validate_dcdc},
+    {"dcdc_bat", offsetof(pmopt_config, plant.dcdc_bat), dcdc_cfg_keys, &dcdc_cfg_n_keys, true,
+     pmopt_validate_dcdc},
+    {"dcdc_sc", offsetof(pmopt_config, plant.dcdc_sc), dcdc_cfg_keys, &dcdc_cfg_n_keys, true,
+     pmopt_validate_dcdc},
+    {"plant_solver", offsetof(pmopt_config, plant), plant_cfg_keys, &plant_cfg_n_keys, true,
+     pmopt_validate_none},
+    {"objective", offsetof(pmopt_config, objective), pmopt_objective_keys,
+     &pmopt_objective_n_keys, true, pmopt_validate_objective},
 };
 #define PMOPT_N_SECTIONS (sizeof pmopt_sections / sizeof pmopt_sections[0])
 
@@ -116,6 +172,10 @@ void pmopt_config_defaults(pmopt_config *cfg)
     snprintf(cfg->cycle.source, sizeof cfg->cycle.source, "%s", "nedc");
     cfg->cycle.idle_lead_s = 0.0;
     cfg->sim.ts_s = 0.01;
+    plant_params_default(&cfg->plant);
+    snprintf(cfg->objective.f1, sizeof cfg->objective.f1, "%s", "j_fc");
+    cfg->objective.alpha = 1.0;
+    cfg->objective.beta = 1.0;
 }
 
 /* Reads a whole file; the caller frees '*data'. */
@@ -254,6 +314,15 @@ pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err)
         }
         st = cfg_parse_file(path, bind, PMOPT_N_SECTIONS, err);
     }
+    if (st == PMO_OK) {
+        /* The battery's capacity follows from energy_stored_MJ unless capacity_Ah is set. */
+        pmo_err rerr;
+        pmo_err_clear(&rerr);
+        if (bat_params_resolve(&tmp->plant.bat, &rerr) != PMO_OK) {
+            st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: [battery] %s", path,
+                          pmopt_section_line(text, len, "battery"), rerr.msg);
+        }
+    }
     for (size_t i = 0; i < PMOPT_N_SECTIONS && st == PMO_OK; ++i) {
         pmo_err verr;
         pmo_err_clear(&verr);
@@ -262,6 +331,18 @@ pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err)
             st = pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: [%s] %s", path,
                           pmopt_section_line(text, len, pmopt_sections[i].section),
                           pmopt_sections[i].section, verr.msg);
+        }
+    }
+    if (st == PMO_OK) {
+        /* Cross-section rules: one bus voltage for the vehicle and every converter. */
+        pmo_err perr;
+        pmo_err_clear(&perr);
+        tmp->plant.u_bus_ref_V = tmp->veh.u_bus_ref_V;
+        if (plant_params_validate(&tmp->plant, &perr) != PMO_OK) {
+            st = pmo_fail(err, PMO_ERR_PARSE,
+                          "%s:%zu: %s (expected every [dcdc_*] u_ref_V equal to [vehicle] "
+                          "u_bus_ref_V)",
+                          path, pmopt_section_line(text, len, "vehicle"), perr.msg);
         }
     }
     if (st == PMO_OK) {

@@ -9,6 +9,10 @@
  *   [cycle]   source = nedc | FILE.csv  (a relative path is taken from the
  *             config file's directory), idle_lead_s (s of standstill before it)
  *   [sim]     ts_s                      (demand / controller sample period, s)
+ *   [battery] [supercap] [fuelcell]     component models (plant/battery.h, ...)
+ *   [dcdc_fc] [dcdc_bat] [dcdc_sc]      the three converters (plant/dcdc.h)
+ *   [plant_solver]                      CVODE tolerances (plant/plant.h)
+ *   [objective] f1 = j_fc | h2, alpha, beta   (paper eq 49-53)
  * Other modules add their sections in the one table in config.c.
  *
  * Errors: "FILE:LINE: what is wrong (what was expected)" in err->msg,
@@ -22,6 +26,7 @@
 #include <stdint.h>
 
 #include "cycle.h"
+#include "plant.h"
 #include "pmo_status.h"
 #include "vehicle.h"
 
@@ -41,11 +46,21 @@ typedef struct pmopt_sim {
     double ts_s;                         /* sample period of the demand and the controller */
 } pmopt_sim;
 
+/* [objective]: what the optimizer minimises (paper eq 49-53). */
+typedef struct pmopt_objective {
+    char f1[16];   /* "j_fc" (eq 50, fuel-cell energy, kJ) or "h2" (eq 49, hydrogen, g) */
+    double alpha;  /* weight of |dSoC_bat| in f2 (eq 52) */
+    double beta;   /* weight of |dSoC_sc| in f2 (eq 53) */
+} pmopt_objective;
+
 typedef struct pmopt_config {
     pmopt_meta meta;                     /* [config] */
     veh_params veh;                      /* [vehicle] */
     pmopt_cycle_spec cycle;              /* [cycle] */
     pmopt_sim sim;                       /* [sim] */
+    plant_params plant;                  /* [battery] [supercap] [fuelcell] [dcdc_fc]
+                                            [dcdc_bat] [dcdc_sc] [plant_solver] */
+    pmopt_objective objective;           /* [objective] */
     /* provenance, filled by pmopt_config_load */
     char path[PMOPT_CONFIG_PATH_LEN];    /* the file as given */
     char dir[PMOPT_CONFIG_PATH_LEN];     /* its directory ("." if none) */

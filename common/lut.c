@@ -46,18 +46,18 @@ pmo_status lut1d_init(lut1d *lut, const double *x, const double *y, size_t n, co
     return lut1d_validate(lut, name, err);
 }
 
-/* Index i such that x[i] <= v < x[i+1], for v strictly inside the table. */
+/* Index i such that x[i] <= v < x[i+1], for v strictly inside the table.
+ * The halving search has no data-dependent branch (the compiler turns the
+ * select into a conditional move): the closed loop calls it several times
+ * per sample with inputs that a branch predictor cannot guess. */
 static size_t lut_segment(const double *xs, size_t n, double v)
 {
     size_t lo = 0;
-    size_t hi = n - 1;
-    while (hi - lo > 1) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (xs[mid] <= v) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    size_t len = n - 1; /* segments */
+    while (len > 1) {
+        size_t half = len / 2;
+        lo = xs[lo + half] <= v ? lo + half : lo;
+        len -= half;
     }
     return lo;
 }

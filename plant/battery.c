@@ -236,19 +236,26 @@ double bat_voltage_V(const bat_params *p, const bat_state *s, double i_A)
     return bat_ocv_V(p, s->soc) + s->u_ts_V + s->u_tl_V - p->r_s_Ohm * i_A;
 }
 
-/* u(t) = u_inf + (u0 - u_inf) e^(-t/tau) with u_inf = -i R, written as
- * u0 + (u0 - u_inf) * expm1(-t/tau) so that short steps keep full precision. */
-static double bat_rc_step(double u0_V, double i_A, double r_Ohm, double c_F, double dt_s)
+void bat_stepper_init(const bat_params *p, double dt_s, bat_stepper *stp)
 {
-    double u_inf_V = -i_A * r_Ohm;
-    return u0_V + (u0_V - u_inf_V) * expm1(-dt_s / (r_Ohm * c_F));
+    stp->dt_s = dt_s;
+    rc_branch_init(&stp->ts, p->r_ts_Ohm * p->c_ts_F, dt_s);
+    rc_branch_init(&stp->tl, p->r_tl_Ohm * p->c_tl_F, dt_s);
+}
+
+void bat_step_with(const bat_params *p, const bat_stepper *stp, bat_state *s, double i_A)
+{
+    /* Steady RC voltages under i_A are -i R (eq 6 with d/dt = 0). */
+    s->soc -= i_A * stp->dt_s / p->capacity_As;
+    s->u_ts_V = rc_branch_step(&stp->ts, s->u_ts_V, -i_A * p->r_ts_Ohm);
+    s->u_tl_V = rc_branch_step(&stp->tl, s->u_tl_V, -i_A * p->r_tl_Ohm);
 }
 
 void bat_step_exact(const bat_params *p, bat_state *s, double i_A, double dt_s)
 {
-    s->soc -= i_A * dt_s / p->capacity_As;
-    s->u_ts_V = bat_rc_step(s->u_ts_V, i_A, p->r_ts_Ohm, p->c_ts_F, dt_s);
-    s->u_tl_V = bat_rc_step(s->u_tl_V, i_A, p->r_tl_Ohm, p->c_tl_F, dt_s);
+    bat_stepper stp;
+    bat_stepper_init(p, dt_s, &stp);
+    bat_step_with(p, &stp, s, i_A);
 }
 
 const cfg_key bat_cfg_keys[] = {

@@ -24,6 +24,7 @@
 #include "cfg.h"
 #include "lut.h"
 #include "pmo_status.h"
+#include "rc_branch.h"
 
 typedef struct bat_params {
     size_t n_series;      /* cells in series (33) */
@@ -67,6 +68,19 @@ double bat_ocv_V(const bat_params *p, double soc);
 /* Exact solution of eq 6 over dt_s at constant i_A (the linear RC networks
  * integrate in closed form): the fast fidelity's step. */
 void bat_step_exact(const bat_params *p, bat_state *s, double i_A, double dt_s);
+
+/* The exact step's exponential factors for one step length, computed once
+ * for a fixed-step simulation (the fast fidelity); bat_step_exact builds
+ * one per call. */
+typedef struct bat_stepper {
+    double dt_s;
+    rc_branch ts; /* short transient network */
+    rc_branch tl; /* long transient network */
+} bat_stepper;
+
+void bat_stepper_init(const bat_params *p, double dt_s, bat_stepper *stp);
+/* bat_step_exact over stp->dt_s with precomputed factors (same result). */
+void bat_step_with(const bat_params *p, const bat_stepper *stp, bat_state *s, double i_A);
 
 /* Config keys of the [battery] section, offsets into bat_params. */
 extern const cfg_key bat_cfg_keys[];

@@ -67,47 +67,49 @@ void fc_params_default(fc_params *p)
     p->i_max_A = 46.0;
 }
 
-/* The module curve between 0 and i_max_A, cut at the table's breakpoints:
- * V is linear on each piece [node_A[k], node_A[k+1]]. */
-typedef struct fc_pieces {
-    size_t n_nodes;
-    double node_A[LUT_MAX_POINTS + 2];
-} fc_pieces;
-
 /* One linear piece: V = c_V + s_Ohm * I on [a_A, b_A]. */
 typedef struct fc_piece {
     double a_A, b_A, c_V, s_Ohm;
 } fc_piece;
 
-static void fc_pieces_init(const fc_params *p, fc_pieces *ps)
-{
-    const lut1d *t = &p->v_V_of_i_A;
-    size_t n = 0;
-    ps->node_A[n++] = 0.0;
-    for (size_t i = 0; i < t->n; ++i) {
-        if (t->x[i] > 0.0 && t->x[i] < p->i_max_A) {
-            ps->node_A[n++] = t->x[i];
-        }
-    }
-    ps->node_A[n++] = p->i_max_A;
-    ps->n_nodes = n;
-}
-
-/* Piece k (0-based); false past the last one. */
-static bool fc_piece_at(const fc_params *p, const fc_pieces *ps, size_t k, fc_piece *pc)
+/* Piece k (0-based) from its nodes; false past the last one. */
+static bool fc_piece_at(const fc_pieces *ps, size_t k, fc_piece *pc)
 {
     if (k + 1 >= ps->n_nodes) {
         return false;
     }
     double a = ps->node_A[k];
     double b = ps->node_A[k + 1];
-    double va = lut1d_eval(&p->v_V_of_i_A, a, NULL);
-    double vb = lut1d_eval(&p->v_V_of_i_A, b, NULL);
+    double va = ps->node_V[k];
+    double vb = ps->node_V[k + 1];
     pc->a_A = a;
     pc->b_A = b;
     pc->s_Ohm = (vb - va) / (b - a);
     pc->c_V = va - pc->s_Ohm * a;
     return true;
+}
+
+void fc_pieces_init(const fc_params *p, fc_pieces *ps)
+{
+    const lut1d *t = &p->v_V_of_i_A;
+    size_t n = 0;
+    ps->node_A[n] = 0.0;
+    ps->node_V[n++] = lut1d_eval(t, 0.0, NULL);
+    for (size_t i = 0; i < t->n; ++i) {
+        if (t->x[i] > 0.0 && t->x[i] < p->i_max_A) {
+            ps->node_A[n] = t->x[i];
+            ps->node_V[n++] = t->y[i];
+        }
+    }
+    ps->node_A[n] = p->i_max_A;
+    ps->node_V[n++] = lut1d_eval(t, p->i_max_A, NULL);
+    ps->n_nodes = n;
+    fc_piece pc;
+    for (size_t k = 0; fc_piece_at(ps, k, &pc); ++k) {
+        ps->c_V[k] = pc.c_V;
+        ps->s_Ohm[k] = pc.s_Ohm;
+        ps->top_W[k] = pc.b_A * (pc.c_V + pc.s_Ohm * pc.b_A);
+    }
 }
 
 pmo_status fc_params_validate(const fc_params *p, pmo_err *err)
@@ -155,7 +157,7 @@ pmo_status fc_params_validate(const fc_params *p, pmo_err *err)
     fc_pieces ps;
     fc_pieces_init(p, &ps);
     fc_piece pc;
-    for (size_t k = 0; fc_piece_at(p, &ps, k, &pc); ++k) {
+    for (size_t k = 0; fc_piece_at(&ps, k, &pc); ++k) {
         double d_lo = pc.c_V + 2.0 * pc.s_Ohm * pc.a_A;
         double d_hi = pc.c_V + 2.0 * pc.s_Ohm * pc.b_A;
         if (!(d_lo > 0.0) || !(d_hi > 0.0)) {
@@ -187,22 +189,38 @@ double fc_power_max_W(const fc_params *p)
 
 double fc_current_for_power_A(const fc_params *p, double p_W)
 {
+    fc_pieces ps;
+    fc_pieces_init(p, &ps);
+    return fc_current_for_power_with(p, &ps, p_W);
+}
+
+double fc_current_for_power_with(const fc_params *p, const fc_pieces *pieces, double p_W)
+{
     if (!(p_W > 0.0)) {
         return 0.0;
     }
     double q_W = p_W / (double)p->n_fc; /* per module */
-    fc_pieces ps;
-    fc_pieces_init(p, &ps);
-    fc_piece pc;
-    for (size_t k = 0; fc_piece_at(p, &ps, k, &pc); ++k) {
-        if (q_W <= pc.b_A * (pc.c_V + pc.s_Ohm * pc.b_A)) {
-            /* s I^2 + c I - q = 0; the root written as 2q / (c + sqrt(c^2 + 4 s q))
-             * has no cancellation for either sign of s. */
-            double disc = fmax(pc.c_V * pc.c_V + 4.0 * pc.s_Ohm * q_W, 0.0);
-            return 2.0 * q_W / (pc.c_V + sqrt(disc));
+    /* P(I) increases (validated), so the first piece whose top power reaches
+     * q is found by bisection over the pieces. */
+    size_t hi = pieces->n_nodes - 2; /* invariant: piece 'hi' reaches q */
+    if (!(q_W <= pieces->top_W[hi])) {
+        return p->i_max_A;
+    }
+    size_t lo = 0;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (q_W <= pieces->top_W[mid]) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
         }
     }
-    return p->i_max_A;
+    double c_V = pieces->c_V[lo];
+    double s_Ohm = pieces->s_Ohm[lo];
+    /* s I^2 + c I - q = 0; the root written as 2q / (c + sqrt(c^2 + 4 s q))
+     * has no cancellation for either sign of s. */
+    double disc = fmax(c_V * c_V + 4.0 * s_Ohm * q_W, 0.0);
+    return 2.0 * q_W / (c_V + sqrt(disc));
 }
 
 const cfg_key fc_cfg_keys[] = {

@@ -44,6 +44,24 @@ double fc_current_for_power_A(const fc_params *p, double p_W);
  * can deliver (P(I) is increasing up to i_max_A, fc_params_validate checks). */
 double fc_power_max_W(const fc_params *p);
 
+/* The module's V-I curve cut into its linear pieces between 0 and i_max_A
+ * (the voltage kept at every node), so that the power inversion needs no
+ * table search: built once per parameter set by a fixed-step simulation. */
+typedef struct fc_pieces {
+    size_t n_nodes;
+    double node_A[LUT_MAX_POINTS + 2];
+    double node_V[LUT_MAX_POINTS + 2];
+    /* piece k = [node_A[k], node_A[k+1]]: V = c_V[k] + s_Ohm[k] I, and the
+     * module power at its upper end as the inversion compares it */
+    double c_V[LUT_MAX_POINTS + 1];
+    double s_Ohm[LUT_MAX_POINTS + 1];
+    double top_W[LUT_MAX_POINTS + 1];
+} fc_pieces;
+
+void fc_pieces_init(const fc_params *p, fc_pieces *ps);
+/* fc_current_for_power_A with prebuilt pieces of the same 'p' (same result). */
+double fc_current_for_power_with(const fc_params *p, const fc_pieces *pieces, double p_W);
+
 extern const cfg_key fc_cfg_keys[];
 extern const size_t fc_cfg_n_keys;
 

@@ -188,13 +188,6 @@ double sc_energy_J(const sc_params *p, const sc_state *s)
            + 0.5 * sc_bank_cp_F(p) * s->u_p_V * s->u_p_V;
 }
 
-/* Switch open: two decoupled RC branches, u = u0 + (u0 - u_inf) expm1(-t/tau). */
-static double sc_rc_step(double u0_V, double i_norm_A, double r_Ohm, double c_F, double dt_s)
-{
-    double u_inf_V = i_norm_A * r_Ohm;
-    return u0_V + (u0_V - u_inf_V) * expm1(-dt_s / (r_Ohm * c_F));
-}
-
 /* Switch closed: x' = A x + b with the R_3 coupling.  A has real distinct
  * negative eigenvalues (a12*a21 > 0), so
  *   e^(At) - I = [expm1(l1 t)(A - l2 I) - expm1(l2 t)(A - l1 I)] / (l1 - l2)
@@ -231,15 +224,30 @@ static void sc_step_closed(const sc_params *p, sc_state *s, double i_A, double d
     s->u_2_V += (e1 * m22 - e2 * m12) * inv;
 }
 
-void sc_step_exact(const sc_params *p, sc_state *s, double i_A, double dt_s)
+void sc_stepper_init(const sc_params *p, double dt_s, sc_stepper *stp)
+{
+    stp->dt_s = dt_s;
+    rc_branch_init(&stp->p, sc_bank_rp_Ohm(p) * sc_bank_cp_F(p), dt_s);
+    rc_branch_init(&stp->main, sc_bank_r2_Ohm(p) * sc_bank_c_F(p), dt_s);
+}
+
+void sc_step_with(const sc_params *p, const sc_stepper *stp, sc_state *s, double i_A)
 {
     if (sc_protection_closed(p, s)) {
-        sc_step_closed(p, s, i_A, dt_s);
+        sc_step_closed(p, s, i_A, stp->dt_s);
         return;
     }
+    /* Switch open: two decoupled RC branches relaxing toward I_norm R. */
     double i_norm_A = -i_A;
-    s->u_p_V = sc_rc_step(s->u_p_V, i_norm_A, sc_bank_rp_Ohm(p), sc_bank_cp_F(p), dt_s);
-    s->u_2_V = sc_rc_step(s->u_2_V, i_norm_A, sc_bank_r2_Ohm(p), sc_bank_c_F(p), dt_s);
+    s->u_p_V = rc_branch_step(&stp->p, s->u_p_V, i_norm_A * sc_bank_rp_Ohm(p));
+    s->u_2_V = rc_branch_step(&stp->main, s->u_2_V, i_norm_A * sc_bank_r2_Ohm(p));
+}
+
+void sc_step_exact(const sc_params *p, sc_state *s, double i_A, double dt_s)
+{
+    sc_stepper stp;
+    sc_stepper_init(p, dt_s, &stp);
+    sc_step_with(p, &stp, s, i_A);
 }
 
 const cfg_key sc_cfg_keys[] = {

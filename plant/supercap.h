@@ -18,6 +18,7 @@
 
 #include "cfg.h"
 #include "pmo_status.h"
+#include "rc_branch.h"
 
 typedef struct sc_params {
     double c_module_F;     /* C_SC per module (300) */
@@ -76,6 +77,18 @@ double sc_bank_rp_Ohm(const sc_params *p);
 double sc_bank_r3_Ohm(const sc_params *p);
 /* Energy stored in C_SC and C_p of the bank [J]. */
 double sc_energy_J(const sc_params *p, const sc_state *s);
+
+/* The open-switch exact step's factors for one step length (the fast
+ * fidelity computes them once); sc_step_exact builds one per call. */
+typedef struct sc_stepper {
+    double dt_s;
+    rc_branch p;    /* C_p || R_p */
+    rc_branch main; /* C_SC || R_2 */
+} sc_stepper;
+
+void sc_stepper_init(const sc_params *p, double dt_s, sc_stepper *stp);
+/* sc_step_exact over stp->dt_s with precomputed factors (same result). */
+void sc_step_with(const sc_params *p, const sc_stepper *stp, sc_state *s, double i_A);
 
 extern const cfg_key sc_cfg_keys[];
 extern const size_t sc_cfg_n_keys;

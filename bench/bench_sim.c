@@ -1,0 +1,120 @@
+/*
+ * bench_sim.c -- speed of one closed-loop evaluation (issue 3): the
+ * reference 1200 s NEDC at Ts = 10 ms with the non-optimal parameter set,
+ * median wall time over repeated runs, for the fast fidelity (goal <= 10 ms
+ * on one core, aim 5 ms) and the dynamic one (goal <= 3 s, with CVODE steps
+ * and RHS evaluations), and the controller step alone in ns.
+ * Usage: bench_sim [CONFIG] [--fast-only]
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "config.h"
+#include "pm.h"
+#include "sim.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int main(int argc, char **argv)
+{
+    const char *config_path = "configs/reference.ini";
+    int fast_only = 0;
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--fast-only") == 0) {
+            fast_only = 1;
+        } else {
+            config_path = argv[i];
+        }
+    }
+    pmo_err err;
+    pmopt_config cfg;
+    cycle cyc;
+    veh_demand load;
+    if (pmopt_config_load(config_path, &cfg, &err) != PMO_OK ||
+        pmopt_config_load_cycle(&cfg, NULL, &cyc, &err) != PMO_OK ||
+        veh_demand_create(&cfg.veh, &cyc, cfg.sim.ts_s, &load, &err) != PMO_OK) {
+        fprintf(stderr, "bench_sim: %s\n", err.msg);
+        return 1;
+    }
+    pm_params pp;
+    pm_params_nonoptimal(&pp);
+    pp.ts_s = cfg.sim.ts_s;
+    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta};
+    sim_workspace ws;
+    sim_workspace_init(&ws);
+    sim_result res;
+
+    enum { FAST_RUNS = 31 };
+    double t_fast[FAST_RUNS];
+    for (size_t r = 0; r < FAST_RUNS; ++r) {
+        double t0 = now_s();
+        if (sim_run(&setup, &pp, SIM_FIDELITY_FAST, &ws, NULL, NULL, &res, &err) != PMO_OK) {
+            fprintf(stderr, "bench_sim: %s\n", err.msg);
+            return 1;
+        }
+        t_fast[r] = now_s() - t0;
+    }
+    double fast_ms = 1e3 * median(t_fast, FAST_RUNS);
+    printf("closed loop, fast fidelity: %zu samples, median %.2f ms over %d runs "
+           "(goal <= 10 ms: %.2fx of goal; aim 5 ms), %.1f ns/sample\n",
+           load.n, fast_ms, FAST_RUNS, fast_ms / 10.0, fast_ms * 1e6 / (double)load.n);
+
+    /* The controller step alone, on the same load and SoCs held mid-window. */
+    pm_state st;
+    pm_init(&st, &pp, NULL);
+    pm_outputs out;
+    double acc = 0.0;
+    enum { CTRL_REPS = 20 };
+    double t0 = now_s();
+    for (size_t r = 0; r < CTRL_REPS; ++r) {
+        for (size_t k = 0; k < load.n; ++k) {
+            pm_inputs in = {load.i_board_A[k], 0.6, 0.6 + 1e-7 * (double)(k % 1000)};
+            pm_step(&st, &pp, &in, &out);
+            acc += out.i_sc_A;
+        }
+    }
+    double ctrl_ns = (now_s() - t0) * 1e9 / (double)(CTRL_REPS * load.n);
+    printf("controller step alone: %.1f ns (checksum %.3g)\n", ctrl_ns, acc);
+
+    if (!fast_only) {
+        enum { DYN_RUNS = 3 };
+        double t_dyn[DYN_RUNS];
+        for (size_t r = 0; r < DYN_RUNS; ++r) {
+            double t1 = now_s();
+            if (sim_run(&setup, &pp, SIM_FIDELITY_DYNAMIC, &ws, NULL, NULL, &res, &err) != PMO_OK) {
+                fprintf(stderr, "bench_sim: dynamic: %s\n", err.msg);
+                return 1;
+            }
+            t_dyn[r] = now_s() - t1;
+        }
+        double dyn_s = median(t_dyn, DYN_RUNS);
+        printf("closed loop, dynamic fidelity: median %.3f s over %d runs (goal <= 3 s: %.2fx "
+               "of goal), CVODE steps %ld, RHS evaluations %ld\n",
+               dyn_s, DYN_RUNS, dyn_s / 3.0, res.cvode_steps, res.cvode_rhs);
+        printf("dynamic / fast time ratio: %.0f\n", dyn_s * 1e3 / fast_ms);
+    }
+    sim_workspace_free(&ws);
+    veh_demand_free(&load);
+    cycle_free(&cyc);
+    return 0;
+}

@@ -1,0 +1,115 @@
+/*
+ * sim.h -- the closed loop of issue 3: the backward vehicle gives the bus
+ * load I_board at every sample, the embedded controller (controller/pm.h)
+ * turns it and the SoCs into three bus-side converter requests, and the
+ * forward plant advances one sample under zero-order hold; the SoCs go back
+ * to the controller at the next sample.
+ *
+ * Two fidelities share the component parameters: 'dynamic' is the CVODE plant
+ * (plant.h, Cuk converters and their PI loops), 'fast' the quasi-static plant
+ * (plant_fast.h) for the search.  The load is computed once per cycle
+ * (veh_demand) and shared read-only by every evaluation and thread.
+ *
+ * Threads: a sim_setup is read-only and shared; each thread owns one
+ * sim_workspace (its own plant_sim for the dynamic fidelity).  A run is a
+ * pure function of (setup, params, fidelity): the same inputs give the same
+ * bits in any thread.
+ */
+#ifndef PMOPT_SIM_H
+#define PMOPT_SIM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "plant.h"
+#include "plant_fast.h"
+#include "pm.h"
+#include "pmo_status.h"
+#include "vehicle.h"
+
+typedef enum sim_fidelity { SIM_FIDELITY_FAST = 0, SIM_FIDELITY_DYNAMIC = 1 } sim_fidelity;
+
+/* Parses "fast" / "dynamic"; false for anything else. */
+bool sim_fidelity_parse(const char *text, sim_fidelity *out);
+const char *sim_fidelity_name(sim_fidelity f);
+
+/* Shared, read-only inputs of every evaluation. */
+typedef struct sim_setup {
+    const plant_params *plant;   /* validated component parameters */
+    const veh_demand *load;      /* bus load per sample (its ts_s is the controller's Ts) */
+    double alpha;                /* penalty weight of |dSoC_bat| (eq 52) */
+    double beta;                 /* penalty weight of |dSoC_sc| (eq 53) */
+} sim_setup;
+
+/* Per-thread scratch: the dynamic plant is created on first use and reused. */
+typedef struct sim_workspace {
+    plant_sim *dyn;
+    plant_fast fast;
+} sim_workspace;
+
+void sim_workspace_init(sim_workspace *ws);
+void sim_workspace_free(sim_workspace *ws);
+
+/* One sample of the trace. */
+typedef struct sim_sample {
+    double t_s;            /* start of the sample */
+    double i_board_A;      /* load current at the bus reference */
+    double i_fc_A;         /* controller requests, bus side */
+    double i_bat_A;
+    double i_sc_A;
+    double soc_bat;        /* at the end of the sample */
+    double soc_sc;
+    double u_bus_V;        /* lowest converter output voltage (fast: the reference) */
+    double p_fc_W;         /* fuel-cell electric power */
+    double i_fc_src_A;     /* source-side currents */
+    double i_bat_src_A;
+    double i_sc_src_A;
+    int mode;              /* controller mode 1..PM_N_MODES */
+} sim_sample;
+
+typedef void (*sim_sample_fn)(const sim_sample *s, void *user);
+
+/* The summary of a run (units in the names; SoCs are fractions). */
+typedef struct sim_result {
+    double j_fc_J;          /* eq 50: fuel-cell electric energy */
+    double h2_kg;           /* eq 49: hydrogen mass */
+    double dsoc_bat;        /* final - initial */
+    double dsoc_sc;
+    double penalty;         /* alpha |dsoc_bat| + beta |dsoc_sc| (eq 51-53) */
+    double e_bat_J;         /* net energy taken at the battery terminals */
+    double e_sc_J;          /* net energy taken at the supercap terminals */
+    double e_total_J;       /* fig 25: j_fc + e_bat + e_sc */
+    double e_load_J;        /* bus energy delivered */
+    double e_demand_J;      /* bus energy of the load (net) */
+    double e_unmet_J;       /* driving energy requested and not delivered */
+    double e_loss_dcdc_J;   /* converter losses */
+    double e_loss_storage_J;/* battery + supercap internal losses (fast only; NaN for dynamic) */
+    double e_bat_store_J;   /* battery OCV-source energy (fast only; NaN for dynamic) */
+    double e_sc_store_J;    /* supercap capacitor energy decrease (fast only; NaN for dynamic) */
+    double soc_bat_min, soc_bat_max;
+    double soc_sc_min, soc_sc_max;
+    double bus_dev_max_frac;/* dynamic only (NaN for fast): max |u_bus - ref| / ref */
+    double i_bat_max_A;     /* largest |battery source current| */
+    double di_fc_max_Aps;   /* largest |slope| of the fuel-cell source current */
+    double fc_time_at_max_s;/* time with the fuel cell at >= 99 % of its current limit */
+    double i_fc_min_A, i_fc_max_A; /* range of the fuel-cell source current */
+    size_t samples;
+    size_t mode_switches;
+    double wall_ms;
+    long cvode_steps;       /* dynamic only */
+    long cvode_rhs;
+} sim_result;
+
+/*
+ * Runs the closed loop over the whole load with controller parameters 'pp'
+ * (validated here: PMO_ERR_RANGE with the field's name) from the initial
+ * SoCs in 'pp'.  'on_sample' (may be NULL) sees every sample.  On a plant
+ * failure (solver, non-finite state) returns that status with t_s in the
+ * message, and every field of '*res' is NaN: the caller treats the run as
+ * infeasible.
+ */
+pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fidelity,
+                   sim_workspace *ws, sim_sample_fn on_sample, void *user, sim_result *res,
+                   pmo_err *err);
+
+#endif /* PMOPT_SIM_H */

@@ -1,0 +1,78 @@
+/*
+ * plant_fast.h -- the fast ("search") fidelity of the forward plant (issue 3):
+ * the same component parameters as the dynamic CVODE plant (plant.h), but the
+ * DC/DC converters are quasi-static (their efficiency LUT only, through
+ * dcdc_input_power_W) and the linear RC networks of battery and supercap are
+ * advanced exactly over each sample (bat_step_exact, sc_step_exact).
+ *
+ * Per sample of length dt_s the bus-side current requests are held (ZOH):
+ *   P_out = i_req_A * u_bus_ref_V  ->  P_src = dcdc_input_power_W(P_out)
+ *   source current from P_src = (E - R i) i, E the source's internal voltage at
+ *   the start of the sample (OCV + RC voltages), R its series resistance.
+ * When a source cannot deliver the power asked of it (the quadratic has no
+ * real root, the storage is empty or full, or a current limit is hit) it
+ * delivers what it can and the shortfall is counted as unmet load.
+ *
+ * The object holds no pointers: a plant_fast is a plain value that can be
+ * copied, reset and used by one thread at a time.
+ */
+#ifndef PLANT_FAST_H
+#define PLANT_FAST_H
+
+#include <stdbool.h>
+
+#include "plant.h"
+#include "pmo_status.h"
+
+/* The state of one fast simulation: component states and cumulative sums. */
+typedef struct plant_fast {
+    const plant_params *params; /* borrowed, read-only, must outlive the object */
+    bat_state bat;
+    sc_state sc;
+    bat_stepper bat_step;   /* exact-step factors for the nominal sample dt */
+    fc_pieces fc_curve;     /* the fuel cell's V-I pieces for the power inversion */
+    sc_stepper sc_step;
+    double ocv_bat_V;       /* g(bat.soc), kept with the state */
+    double soc_sc;          /* sc_soc(sc) */
+    double e_sc_cap_J;      /* sc_energy_J(sc) */
+    /* The fuel-cell branch is a pure function of its request, which is held
+     * while the controller's rate limiter rests: the last one is kept. */
+    double fc_req_A;        /* last fuel-cell request (NaN: none yet) */
+    double fc_out_W;        /* its bus-side power delivered */
+    fc_output fc_op;        /* its operating point */
+    double t_s;
+    double e_fc_J;          /* fuel-cell electric energy at its terminals (eq 50) */
+    double m_h2_kg;         /* hydrogen mass (eq 49) */
+    double e_bat_J;         /* energy delivered at the battery terminals (net) */
+    double e_sc_J;          /* energy delivered at the supercap terminals (net) */
+    double e_bat_store_J;   /* energy drawn from the battery's OCV source: int g(soc) i dt */
+    double e_sc_store_J;    /* decrease of the supercap's stored capacitor energy */
+    double e_loss_dcdc_J;   /* converter losses, all three */
+    double e_loss_bat_J;    /* battery resistive losses (R_s, R_ts, R_tl) */
+    double e_loss_sc_J;     /* supercap resistive losses (R_1, R_p, R_2, R_3) */
+    double e_load_J;        /* bus energy delivered to the load */
+    double e_unmet_J;       /* bus energy requested but not delivered */
+} plant_fast;
+
+/* One sample's results, with units. */
+typedef struct plant_fast_out {
+    double i_fc_src_A, u_fc_V, p_fc_W, mdot_h2_kgps;
+    double i_bat_src_A, u_bat_V;
+    double i_sc_src_A, u_sc_V;
+    double soc_bat, soc_sc;
+    double p_bus_W;         /* bus power delivered by the three converters */
+    double p_unmet_W;       /* bus power short in this sample */
+} plant_fast_out;
+
+/* Binds 'params' (validated by the caller), sets the rest states and
+ * precomputes the exact-step factors for samples of dt_s (other lengths,
+ * e.g. a short last sample, are computed when they occur). */
+pmo_status plant_fast_reset(plant_fast *pf, const plant_params *params, double soc_bat,
+                            double soc_sc, double dt_s, pmo_err *err);
+
+/* Advances one sample of dt_s under the held bus-side requests 'req'.
+ * Returns PMO_ERR_NONFINITE if a state became non-finite. */
+pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s,
+                           plant_fast_out *out, pmo_err *err);
+
+#endif /* PLANT_FAST_H */
