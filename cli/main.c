@@ -17,6 +17,8 @@ static const pmopt_command commands[] = {
     {"demand", pmopt_cmd_demand, "bus load of a drive cycle: energy, mean and peak power"},
     {"verify", pmopt_cmd_verify, "component model checks against the paper's section 4"},
     {"simulate", pmopt_cmd_simulate, "closed loop of the online controller on plant and cycle"},
+    {"optimize", pmopt_cmd_optimize, "NSGA-II campaign over the controller parameters"},
+    {"pick", pmopt_cmd_pick, "choose a point of a campaign's front as a parameter file"},
     {"codegen", pmopt_cmd_codegen, "write a parameter file as a C header for the controller"},
     {"testproblem", pmopt_cmd_testproblem, "run NSGA-II on a standard test problem (ZDT, DTLZ, ...)"},
 };
