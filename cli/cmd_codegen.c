@@ -89,6 +89,10 @@ int pmopt_cmd_codegen(int argc, char **argv)
     if (out_path == NULL) {
         return pmopt_cli_usage_error(CODEGEN_CMD, "--out NAME.h is required");
     }
+    if (strcmp(out_path, params_path) == 0) {
+        return pmopt_cli_usage_error(CODEGEN_CMD, "--out '%s' would overwrite the parameter file",
+                                     out_path);
+    }
 
     pmo_err err;
     pmo_err_clear(&err);

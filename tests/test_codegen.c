@@ -893,6 +893,7 @@ static void bad_input_exits_2_and_writes_nothing(void **state)
         {"--out OUT", "parameter file"},
         {FIXTURE " " FIXTURE " --out OUT", "more than one"},
         {FIXTURE " --out OUT --frobnicate", "--frobnicate"},
+        {"BROKEN --out BROKEN", "overwrite"},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
         /* substitute the placeholders */
