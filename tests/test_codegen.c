@@ -733,6 +733,20 @@ static void compiles_and_round_trips(void **state)
     assert_true(built >= 1);
     free(in);
 
+    /* the layout check fires for a pm.h of another layout version */
+    if (have_tool("gcc")) {
+        char probe[600], log[600];
+        path_in(probe, sizeof probe, "layout_probe.c");
+        path_in(log, sizeof log, "layout_probe.log");
+        write_text(probe, "#include \"pm.h\"\n#undef PM_PARAMS_LAYOUT_VERSION\n"
+                          "#define PM_PARAMS_LAYOUT_VERSION 999\n#include \"cg_rt.h\"\n");
+        assert_int_not_equal(sh("gcc -std=c99 -Icontroller -c '%s' -o /dev/null 2> '%s'", probe, log),
+                             0);
+        char *msg = read_all(log, NULL);
+        assert_non_null(strstr(msg, "cg_rt_params was generated for another pm_params layout"));
+        free(msg);
+    }
+
     if (have_tool("arm-none-eabi-gcc")) {
         char use[600];
         path_in(use, sizeof use, "use_rt.c");
