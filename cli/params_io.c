@@ -91,40 +91,6 @@ static void build_tables(params_tables *t, pmopt_params_file *pf)
     t->bind[nb++] = (cfg_binding){"provenance", pf, t->prov, 1, true};
 }
 
-/* Line of "key" inside "[section]" in 'path' (0 if not found). */
-static size_t find_key_line(const char *path, const char *section, const char *key)
-{
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        return 0;
-    }
-    char line[1024];
-    size_t n = 0, found = 0;
-    bool in_section = section == NULL;
-    size_t klen = strlen(key);
-    while (fgets(line, sizeof line, fp) != NULL) {
-        ++n;
-        char *s = line;
-        while (*s == ' ' || *s == '\t') {
-            ++s;
-        }
-        if (*s == '[') {
-            char *end = strchr(s, ']');
-            in_section = end != NULL && section != NULL &&
-                         (size_t)(end - s - 1) == strlen(section) &&
-                         strncmp(s + 1, section, (size_t)(end - s - 1)) == 0;
-            continue;
-        }
-        if (in_section && strncmp(s, key, klen) == 0 &&
-            (s[klen] == ' ' || s[klen] == '=' || s[klen] == '\t')) {
-            found = n;
-            break;
-        }
-    }
-    fclose(fp);
-    return found;
-}
-
 pmo_status pmopt_params_read(const char *path, const pm_params *settings_from,
                              pmopt_params_file *out, pmo_err *err)
 {
@@ -161,7 +127,7 @@ pmo_status pmopt_params_read(const char *path, const pm_params *settings_from,
         } else {
             snprintf(section, sizeof section, "bounds");
         }
-        size_t line = fd != NULL ? find_key_line(path, section, fd->key) : 0;
+        size_t line = fd != NULL ? cfg_find_line_in_file(path, section, fd->key) : 0;
         st = pmo_fail(err, PMO_ERR_PARSE,
                       "%s:%zu: [%s] %s: %s (expected i_bat_min_A <= i_bat_max_A, positive rate "
                       "limits, b_min < b_max, sc_min <= sc_opt_low < sc_opt_high <= sc_max)",
@@ -177,13 +143,27 @@ done:
     return st;
 }
 
-/* Strings in the provenance line cannot contain a newline (it would end the
- * INI value): replace control characters by blanks. */
+/* The provenance is one INI value: it may not contain a newline (it would
+ * end the value) nor ';' or '#' (they would start a comment), and the line
+ * must fit the INI reader's line length.  Control characters become blanks,
+ * comment characters ',', and a longer text is cut with "...". */
+#define PARAMS_PROVENANCE_WRITE_MAX 180
+
 static void write_clean(FILE *fp, const char *s)
 {
-    for (; *s != '\0'; ++s) {
+    size_t n = 0;
+    for (; *s != '\0'; ++s, ++n) {
+        if (n == PARAMS_PROVENANCE_WRITE_MAX) {
+            fputs("...", fp);
+            return;
+        }
         unsigned char c = (unsigned char)*s;
-        fputc(c < 0x20 || c == 0x7f ? ' ' : c, fp);
+        if (c < 0x20 || c == 0x7f) {
+            c = ' ';
+        } else if (c == ';' || c == '#') {
+            c = ',';
+        }
+        fputc(c, fp);
     }
 }
 

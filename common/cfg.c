@@ -817,3 +817,71 @@ pmo_status cfg_parse_file(const char *path, const cfg_binding *bindings, size_t 
     free(buf);
     return st;
 }
+
+size_t cfg_find_line(const char *text, size_t len, const char *section, const char *key)
+{
+    size_t line = 1;
+    size_t pos = 0;
+    bool in_section = false;
+    size_t sl = strlen(section);
+    size_t kl = key != NULL ? strlen(key) : 0;
+    while (pos < len) {
+        const char *nl = memchr(text + pos, '\n', len - pos);
+        size_t end = nl != NULL ? (size_t)(nl - text) : len;
+        size_t p = pos;
+        while (p < end && (text[p] == ' ' || text[p] == '\t')) {
+            ++p;
+        }
+        if (p < end && text[p] == '[') {
+            in_section = p + sl + 2 <= end && strncmp(text + p + 1, section, sl) == 0 &&
+                         text[p + 1 + sl] == ']';
+            if (in_section && key == NULL) {
+                return line;
+            }
+        } else if (in_section && key != NULL && p == pos && p + kl <= end &&
+                   strncmp(text + p, key, kl) == 0) {
+            size_t q = p + kl;
+            while (q < end && (text[q] == ' ' || text[q] == '\t')) {
+                ++q;
+            }
+            if (q < end && (text[q] == '=' || text[q] == ':')) {
+                return line;
+            }
+        }
+        if (nl == NULL) {
+            break;
+        }
+        pos = end + 1;
+        ++line;
+    }
+    return 0;
+}
+
+size_t cfg_find_line_in_file(const char *path, const char *section, const char *key)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return 0;
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    while (buf != NULL) {
+        if (len == cap) {
+            char *bigger = realloc(buf, 2 * cap);
+            if (bigger == NULL) {
+                break;
+            }
+            buf = bigger;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - len, fp);
+        len += got;
+        if (got == 0) {
+            break;
+        }
+    }
+    fclose(fp);
+    size_t line = buf != NULL ? cfg_find_line(buf, len, section, key) : 0;
+    free(buf);
+    return line;
+}

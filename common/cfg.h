@@ -74,4 +74,12 @@ pmo_status cfg_parse_string(const char *text, const char *name, const cfg_bindin
  * false on garbage, overflow, NaN or Inf. */
 bool cfg_parse_double(const char *s, double *out);
 
+/* Line (1-based) of key 'key' inside section '[section]' of the INI text, or
+ * of the section header when 'key' is NULL; 0 when not found.  For messages
+ * about rules that involve several keys, checked after parsing. */
+size_t cfg_find_line(const char *text, size_t len, const char *section, const char *key);
+
+/* Same on a file; 0 when the file cannot be read or the key is absent. */
+size_t cfg_find_line_in_file(const char *path, const char *section, const char *key);
+
 #endif /* PMO_CFG_H */

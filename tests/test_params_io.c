@@ -39,7 +39,7 @@ static void round_trip_is_bit_exact(void **state)
     pf.params.rows[0].powersplit = 0.1 + 0.2;
     pf.params.rows[3].i_fcin_A = 1.0 / 3.0;
     pf.params.b_min = 0.3000000000000001;
-    snprintf(pf.provenance, sizeof pf.provenance, "unit test\nwith a newline");
+    snprintf(pf.provenance, sizeof pf.provenance, "unit test\nwith a newline; and # comment");
     char path[512];
     scratch_path(path, sizeof path, "rt.ini");
     pmo_err err;
@@ -47,7 +47,14 @@ static void round_trip_is_bit_exact(void **state)
     pmopt_params_file back;
     assert_int_equal(pmopt_params_read(path, NULL, &back, &err), PMO_OK);
     assert_memory_equal(&back.params, &pf.params, sizeof pf.params);
-    assert_string_equal(back.provenance, "unit test with a newline");
+    assert_string_equal(back.provenance, "unit test with a newline, and , comment");
+    /* a long provenance is cut so that the file still reads back */
+    memset(pf.provenance, 'x', sizeof pf.provenance - 1);
+    pf.provenance[sizeof pf.provenance - 1] = '\0';
+    assert_int_equal(pmopt_params_write(path, &pf, &err), PMO_OK);
+    assert_int_equal(pmopt_params_read(path, NULL, &back, &err), PMO_OK);
+    assert_int_equal(strlen(back.provenance), 183);
+    assert_memory_equal(&back.params, &pf.params, sizeof pf.params);
     remove(path);
 }
 
