@@ -1,29 +1,45 @@
 /*
- * dcdc.c -- averaged Cuk converter, inner PI loop and total-efficiency loss
- * model (equations and loss accounting in dcdc.h).
+ * dcdc.c -- averaged Cuk converter, inner voltage loop and total-efficiency
+ * loss model (equations and loss accounting in dcdc.h).
  *
- * Default values (battery converter, 30 kW, bus 500 V, battery about 125 V so
- * D is about 0.8; the same L, C and gains serve the supercap and fuel-cell
- * converters, see plant_ode.c and configs/dcdc.ini):
- *   L1 = L2 = 1 mH, C1 = 200 uF, C2 = 1 mF.  With the duty fixed, the L-C
- *     network rings at a few hundred Hz (periods of a few ms), so a load step
- *     gives the short oscillation of figs 12-13 that lasts a few periods; the
- *     output capacitor limits the first voltage dip of a 25 A step to a few
- *     percent (sqrt(L2/C2) = 1 Ohm characteristic impedance).
- *   R1 = 10 mOhm, R2 = 20 mOhm: conduction resistance (copper + switch on
- *     resistance).  At 12.5 kW from 125 V (100 A in L1, 25 A in L2) they
- *     dissipate 112 W, less than the 2 % total loss of the LUT (255 W), so
- *     the switching remainder stays positive over the rated range.
- *   PI: kp = 2e-4 /V, ki = 0.1 /(V s) on the bus error, with the input
- *     voltage feed-forward D_ff.  Tuned on this model (scratch simulation of a
- *     25 A step): the loop damps the L-C ringing within about 10 ms and the
- *     integrator removes the resistive droop (R2 + R1 (D/(1-D))^2 = 0.18 Ohm,
- *     4.5 V at 25 A) within the 50 ms of section 4.3.
- *   Efficiency LUT: a typical measured curve of a hard-switched 30 kW
- *     converter (low efficiency at light load where fixed switching and
- *     magnetising losses dominate, flat 0.98 -- the paper's mu_DCDC,nor of
- *     eq 5 -- from 30 to 70 % load, slightly lower at full load where
- *     conduction grows with I^2).
+ * Controller.  D = D_ff + kp e + ki z + kd i_c2 with e = u_ref - u_bus, z its
+ * integral, D_ff = u_ref/(u_ref + u_in) the ideal Cuk ratio (input-voltage
+ * feed-forward), and i_c2 = C2 du_c2/dt = -C2 du_bus/dt the output
+ * capacitor's current: kd i_c2 = kd C2 de/dt is derivative action measured as
+ * a current.  Why not a bare PI: linearising the averaged model (4 states +
+ * integrator) at 12.5 kW from the battery shows two L-C modes, about 170 Hz
+ * and 1.1 kHz with L = 0.1 mH, damping ratios 0.07 and 0.02, and no pair
+ * (kp, ki) raises the 1.1 kHz one above 0.04 (proportional action on the
+ * voltage only shifts the frequencies, integral action adds lag): the ringing
+ * would last about 0.2 s instead of the short, damped oscillation of figs
+ * 12-13.  The capacitor-current term damps both modes (0.45 and 0.41 at
+ * 12.5 kW from the battery; supercap at 400 V: 0.12 at 760 Hz; fuel cell at
+ * 110 V: 0.53 and 0.36), and the PI keeps its role: the integrator removes
+ * the resistive droop and holds u_bus = u_ref exactly in steady state.
+ * Conditional integration is the anti-windup when D saturates.
+ *
+ * Default values (battery converter; plant_ode.c reuses the hardware for the
+ * supercap and fuel-cell converters):
+ *   L1 = L2 = 0.1 mH, C1 = 200 uF, C2 = 1 mF.  A 30 kW, 20-50 kHz converter
+ *     could use such parts (the averaged model ignores the ripple); with them
+ *     the modes sit at 0.15-1.1 kHz, so the step response settles within a
+ *     few ms, and sqrt(L2/C2) = 0.32 Ohm limits the dip of a 25 A step to
+ *     about 2 % of 500 V.
+ *   R1 = 10 mOhm, R2 = 20 mOhm (copper + switch on-resistance).  At 12.5 kW
+ *     from 125 V (100 A in L1, 25 A in L2) they dissipate 112 W, less than the
+ *     LUT's total loss at that load (255 W at eta 0.98), so the switching
+ *     remainder P_sw = P_loss - P_cond stays positive over the rated range.
+ *   kp = 1e-3 /V, ki = 0.1 /(V s), kd = 1e-3 /A.  Chosen on the linearised
+ *     model (damping above) and checked on the step test of section 4.3:
+ *     settling into the 1 % band 2.3 ms after each 25 A step, first dip
+ *     1.8 %, source-current overshoot 33 % decaying within 10 ms.  Larger kd
+ *     (2e-3) over-damps the battery case but leaves the supercap's mode at
+ *     0.07; larger ki (0.3) destabilises the fuel-cell case.
+ *   Efficiency LUT: a typical curve of a hard-switched 30 kW converter (low
+ *     at light load where fixed switching and magnetising losses dominate,
+ *     flat 0.98 -- the paper's mu_DCDC,nor of eq 5 -- from 30 to 70 % load,
+ *     slightly lower at full load where conduction grows with I^2).
+ *   Duty limits 0.02..0.98; u_ref 500 V (paper sections 3.3 and 6).
  */
 #include "dcdc.h"
 

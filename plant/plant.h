@@ -57,6 +57,12 @@ typedef struct plant_solver_opts {
     double atol_z_Vs;     /* PI integrators */
     size_t max_steps;     /* CVODE steps allowed per sample (CVodeSetMaxNumSteps) */
     double h0_s;          /* first step after each (re)initialisation; 0: CVODE's estimate */
+    /* A chain is re-initialised (CVodeReInit: order 1, new Jacobian) when its
+     * request changes by more than this [A]; a smaller change is integrated
+     * through under CVODE's error control (the local error test sees the
+     * jump of the derivative and shortens the step when it matters).  0:
+     * re-initialise at every change (REFERENCE.md section 6). */
+    double reinit_threshold_A;
     /* Verification mode: the requests are the storages' own currents (i_bat_A,
      * i_sc_A, i_fc_A drive the sources directly, converters frozen at rest),
      * so that CVODE's integration of the battery and supercap can be compared
@@ -175,7 +181,8 @@ const plant_params *plant_sim_params(const plant_sim *sim);
 /* Frees everything; accepts NULL. */
 void plant_sim_destroy(plant_sim *sim);
 
-/* [plant_solver] config keys, offsets into plant_params. */
+/* [plant_solver] config keys (solver options), offsets into plant_params.
+ * u_bus_ref_V is not among them: the caller sets it from the vehicle's bus. */
 extern const cfg_key plant_cfg_keys[];
 extern const size_t plant_cfg_n_keys;
 
