@@ -200,6 +200,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
         printf("bus_dev_max_frac=%.6g\ncvode_steps=%ld\ncvode_rhs=%ld\n", res.bus_dev_max_frac,
                res.cvode_steps, res.cvode_rhs);
     }
+    printf("i_bat_rms_A=%.4f\n", res.i_bat_rms_A);
     printf("i_bat_max_A=%.4f\ndi_fc_max_Aps=%.4f\nfc_time_at_max_s=%.2f\n", res.i_bat_max_A,
            res.di_fc_max_Aps, res.fc_time_at_max_s);
     printf("mode_switches=%zu\nsamples=%zu\nwall_ms=%.1f\n", res.mode_switches, res.samples,

@@ -65,6 +65,41 @@ static const cfg_key pmopt_objective_keys[] = {
 static const size_t pmopt_objective_n_keys =
     sizeof pmopt_objective_keys / sizeof pmopt_objective_keys[0];
 
+static const cfg_key pmopt_optimize_keys[] = {
+    {"pop", CFG_SIZE, offsetof(pmopt_optimize, pop), 4, 100000, false, 0, 0, 0, 0,
+     "population size N (even)"},
+    {"generations", CFG_SIZE, offsetof(pmopt_optimize, generations), 0, 1000000, false, 0, 0, 0,
+     0, "generations after the initial population"},
+    {"seed", CFG_SIZE, offsetof(pmopt_optimize, seed), 0, 1e15, false, 0, 0, 0, 0,
+     "random seed"},
+    {"threads", CFG_SIZE, offsetof(pmopt_optimize, threads), 0, 1024, false, 0, 0, 0, 0,
+     "evaluation threads, 0 = all cores"},
+    {"unmet_tol_kJ", CFG_DOUBLE, offsetof(pmopt_optimize, unmet_tol_kJ), 0, 1e6, false, 0, 0, 0,
+     0, "load energy allowed undelivered before an individual is infeasible [kJ]"},
+    {"f3", CFG_STRING, offsetof(pmopt_optimize, f3), 0, 0, false, 0, 0, 0, 16,
+     "third objective: none or i_bat_rms"},
+    {"hv_ref_f1", CFG_DOUBLE, offsetof(pmopt_optimize, hv_ref_f1), 0, 1e12, false, 0, 0, 0, 0,
+     "hypervolume reference of f1 (0: twice the net load energy in kJ, or its H2 equivalent)"},
+    {"hv_ref_f2", CFG_DOUBLE, offsetof(pmopt_optimize, hv_ref_f2), 0, 1e12, false, 0, 0, 0, 0,
+     "hypervolume reference of f2 (0: alpha + beta)"},
+    {"hv_ref_f3", CFG_DOUBLE, offsetof(pmopt_optimize, hv_ref_f3), 0, 1e12, false, 0, 0, 0, 0,
+     "hypervolume reference of f3 (0: the battery current limit)"},
+};
+static const size_t pmopt_optimize_n_keys =
+    sizeof pmopt_optimize_keys / sizeof pmopt_optimize_keys[0];
+
+static const char *const pmopt_row_keys[PM_ROW_WIDTH] = {
+    "i_fcin_A", "powersplit", "i_bat_max_A", "i_bat_min_A", "ratelimit_fc_Aps",
+    "ratelimit_bat_Aps"};
+
+const char *pmopt_bounds_key(size_t k)
+{
+    if (k < PM_N_VEC) {
+        return pm_field(k)->name;
+    }
+    return k < PMOPT_N_BOUND_KEYS ? pmopt_row_keys[k - PM_N_VEC] : NULL;
+}
+
 /* ---- validate adapters (no function-pointer casts) ---- */
 
 static pmo_status pmopt_validate_none(const void *params, pmo_err *err)
@@ -106,6 +141,18 @@ static pmo_status pmopt_validate_fuelcell(const void *params, pmo_err *err)
 static pmo_status pmopt_validate_dcdc(const void *params, pmo_err *err)
 {
     return dcdc_params_validate(params, err);
+}
+
+static pmo_status pmopt_validate_optimize(const void *params, pmo_err *err)
+{
+    const pmopt_optimize *o = params;
+    if (o->pop % 2 != 0) {
+        return pmo_fail(err, PMO_ERR_RANGE, "pop = %zu (expected an even number >= 4)", o->pop);
+    }
+    if (strcmp(o->f3, "none") != 0 && strcmp(o->f3, "i_bat_rms") != 0) {
+        return pmo_fail(err, PMO_ERR_RANGE, "f3 = %s (expected none or i_bat_rms)", o->f3);
+    }
+    return PMO_OK;
 }
 
 static pmo_status pmopt_validate_objective(const void *params, pmo_err *err)
@@ -161,6 +208,8 @@ static const pmopt_section pmopt_sections[] = {
      pmopt_validate_none},
     {"objective", offsetof(pmopt_config, objective), pmopt_objective_keys,
      &pmopt_objective_n_keys, true, pmopt_validate_objective},
+    {"optimize", offsetof(pmopt_config, optimize), pmopt_optimize_keys, &pmopt_optimize_n_keys,
+     true, pmopt_validate_optimize},
 };
 #define PMOPT_N_SECTIONS (sizeof pmopt_sections / sizeof pmopt_sections[0])
 
@@ -176,6 +225,12 @@ void pmopt_config_defaults(pmopt_config *cfg)
     snprintf(cfg->objective.f1, sizeof cfg->objective.f1, "%s", "j_fc");
     cfg->objective.alpha = 1.0;
     cfg->objective.beta = 1.0;
+    cfg->optimize.pop = 100;
+    cfg->optimize.generations = 100;
+    cfg->optimize.seed = 1;
+    cfg->optimize.threads = 0;
+    cfg->optimize.unmet_tol_kJ = 0.01;
+    snprintf(cfg->optimize.f3, sizeof cfg->optimize.f3, "%s", "none");
 }
 
 /* Reads a whole file; the caller frees '*data'. */
@@ -304,7 +359,7 @@ pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err)
     pmo_status st = pmopt_read_file(path, &text, &len, err);
     if (st == PMO_OK) {
         tmp->content_hash = pmopt_fnv1a64(text, len);
-        cfg_binding bind[PMOPT_N_SECTIONS];
+        cfg_binding bind[PMOPT_N_SECTIONS + 1];
         for (size_t i = 0; i < PMOPT_N_SECTIONS; ++i) {
             bind[i].section = pmopt_sections[i].section;
             bind[i].base = (char *)tmp + pmopt_sections[i].offset;
@@ -312,7 +367,27 @@ pmo_status pmopt_config_load(const char *path, pmopt_config *cfg, pmo_err *err)
             bind[i].n_keys = *pmopt_sections[i].n_keys;
             bind[i].optional = pmopt_sections[i].optional;
         }
-        st = cfg_parse_file(path, bind, PMOPT_N_SECTIONS, err);
+        /* [optimize.bounds]: one list key (1 or 2 numbers) per decision
+         * variable and per row column, named after pm.h's fields. */
+        cfg_key *bkeys = calloc(PMOPT_N_BOUND_KEYS, sizeof *bkeys);
+        if (bkeys == NULL) {
+            st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
+        } else {
+            for (size_t k = 0; k < PMOPT_N_BOUND_KEYS; ++k) {
+                bkeys[k].key = pmopt_bounds_key(k);
+                bkeys[k].type = CFG_LIST;
+                bkeys[k].offset = offsetof(pmopt_bounds_spec, v) + k * sizeof tmp->bounds.v[0];
+                bkeys[k].count_offset = offsetof(pmopt_bounds_spec, n) + k * sizeof(size_t);
+                bkeys[k].capacity = 2;
+                bkeys[k].min = -1e6;
+                bkeys[k].max = 1e6;
+                bkeys[k].help = "LO, HI (searched) or VALUE (fixed)";
+            }
+            bind[PMOPT_N_SECTIONS] = (cfg_binding){"optimize.bounds", &tmp->bounds, bkeys,
+                                                   PMOPT_N_BOUND_KEYS, true};
+            st = cfg_parse_file(path, bind, PMOPT_N_SECTIONS + 1, err);
+            free(bkeys);
+        }
     }
     if (st == PMO_OK) {
         /* The battery's capacity follows from energy_stored_MJ unless capacity_Ah is set. */

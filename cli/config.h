@@ -13,6 +13,8 @@
  *   [dcdc_fc] [dcdc_bat] [dcdc_sc]      the three converters (plant/dcdc.h)
  *   [plant_solver]                      CVODE tolerances (plant/plant.h)
  *   [objective] f1 = j_fc | h2, alpha, beta   (paper eq 49-53)
+ *   [optimize] pop, generations, seed, threads, unmet_tol_kJ, f3, hv_ref_*
+ *   [optimize.bounds] per decision variable: LO, HI or a fixed VALUE
  * Other modules add their sections in the one table in config.c.
  *
  * Errors: "FILE:LINE: what is wrong (what was expected)" in err->msg,
@@ -27,6 +29,7 @@
 
 #include "cycle.h"
 #include "plant.h"
+#include "pm.h"
 #include "pmo_status.h"
 #include "vehicle.h"
 
@@ -53,6 +56,34 @@ typedef struct pmopt_objective {
     double beta;   /* weight of |dSoC_sc| in f2 (eq 53) */
 } pmopt_objective;
 
+/* [optimize]: the campaign's budget and settings ('pmopt optimize'). */
+typedef struct pmopt_optimize {
+    size_t pop;            /* population N (even, >= 4) */
+    size_t generations;    /* generations after the initial population */
+    size_t seed;           /* random seed */
+    size_t threads;        /* 0: all cores */
+    double unmet_tol_kJ;   /* load energy allowed to go undelivered */
+    char f3[16];           /* "none" or "i_bat_rms" (battery current RMS, an ageing proxy) */
+    double hv_ref_f1;      /* hypervolume reference point; 0: automatic (see campaign.h) */
+    double hv_ref_f2;
+    double hv_ref_f3;
+} pmopt_optimize;
+
+/* [optimize.bounds]: per decision variable 'LO, HI' (searched) or 'VALUE'
+ * (fixed).  Keys: a field name of pm.h ("drive_normal.i_fcin_A", "b_min",
+ * ...) or a row key ("i_fcin_A", ...) that applies to that column of every
+ * mode; a field name wins over its row key.  Absent: the default bounds of
+ * campaign.c.  n[k] is 0 (absent), 1 (fixed) or 2 (bounds). */
+#define PMOPT_N_BOUND_KEYS (PM_N_VEC + PM_ROW_WIDTH)
+typedef struct pmopt_bounds_spec {
+    double v[PMOPT_N_BOUND_KEYS][2];
+    size_t n[PMOPT_N_BOUND_KEYS];
+} pmopt_bounds_spec;
+
+/* Key name of bounds entry k: pm_field(k)->name for k < PM_N_VEC, then the
+ * row keys in row order. */
+const char *pmopt_bounds_key(size_t k);
+
 typedef struct pmopt_config {
     pmopt_meta meta;                     /* [config] */
     veh_params veh;                      /* [vehicle] */
@@ -61,6 +92,8 @@ typedef struct pmopt_config {
     plant_params plant;                  /* [battery] [supercap] [fuelcell] [dcdc_fc]
                                             [dcdc_bat] [dcdc_sc] [plant_solver] */
     pmopt_objective objective;           /* [objective] */
+    pmopt_optimize optimize;             /* [optimize] */
+    pmopt_bounds_spec bounds;            /* [optimize.bounds] */
     /* provenance, filled by pmopt_config_load */
     char path[PMOPT_CONFIG_PATH_LEN];    /* the file as given */
     char dir[PMOPT_CONFIG_PATH_LEN];     /* its directory ("." if none) */

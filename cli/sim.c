@@ -58,7 +58,7 @@ static void result_set_nan(sim_result *res)
                         &res->e_demand_J,     &res->e_unmet_J,       &res->e_loss_dcdc_J,
                         &res->e_loss_storage_J, &res->e_bat_store_J, &res->e_sc_store_J,
                         &res->soc_bat_min,    &res->soc_bat_max,     &res->soc_sc_min,
-                        &res->soc_sc_max,     &res->bus_dev_max_frac, &res->i_bat_max_A,
+                        &res->soc_sc_max,     &res->bus_dev_max_frac, &res->i_bat_max_A, &res->i_bat_rms_A,
                         &res->di_fc_max_Aps,  &res->fc_time_at_max_s, &res->i_fc_min_A,
                         &res->i_fc_max_A};
     for (size_t i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
@@ -164,6 +164,7 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
     res->i_fc_max_A = -INFINITY;
     double i_fc_prev_A = 0.0;
     double bus_dev_max = 0.0;
+    double i_bat_sq_As2 = 0.0;
     for (size_t k = 0; k < load->n; ++k) {
         double t_s = (double)k * load->ts_s;
         double dt_s = fmin(load->ts_s, load->duration_s - t_s);
@@ -198,6 +199,7 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
         res->soc_sc_max = fmax(res->soc_sc_max, soc_sc);
         bus_dev_max = fmax(bus_dev_max, o.bus_dev_frac);
         res->i_bat_max_A = fmax(res->i_bat_max_A, fabs(o.i_bat_src_A));
+        i_bat_sq_As2 += o.i_bat_src_A * o.i_bat_src_A * dt_s;
         res->di_fc_max_Aps = fmax(res->di_fc_max_Aps, fabs(o.i_fc_src_A - i_fc_prev_A) / dt_s);
         i_fc_prev_A = o.i_fc_src_A;
         res->i_fc_min_A = fmin(res->i_fc_min_A, o.i_fc_src_A);
@@ -214,6 +216,7 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
         }
     }
     res->samples = load->n;
+    res->i_bat_rms_A = load->duration_s > 0.0 ? sqrt(i_bat_sq_As2 / load->duration_s) : 0.0;
     res->mode_switches = pst.n_switches;
     res->dsoc_bat = soc_bat - pp->soc_bat_init;
     res->dsoc_sc = soc_sc - pp->soc_sc_init;

@@ -90,6 +90,7 @@ typedef struct sim_result {
     double soc_sc_min, soc_sc_max;
     double bus_dev_max_frac;/* dynamic only (NaN for fast): max |u_bus - ref| / ref */
     double i_bat_max_A;     /* largest |battery source current| */
+    double i_bat_rms_A;     /* RMS of the battery source current (an ageing proxy) */
     double di_fc_max_Aps;   /* largest |slope| of the fuel-cell source current */
     double fc_time_at_max_s;/* time with the fuel cell at >= 99 % of its current limit */
     double i_fc_min_A, i_fc_max_A; /* range of the fuel-cell source current */
