@@ -1,14 +1,161 @@
 /*
- * cmd_pick.c -- 'pmopt pick' (being built; see the open issue).
+ * cmd_pick.c -- 'pmopt pick RUN --by RULE [--out PARAMS.ini]': chooses one
+ * row of a campaign's front (RUN/front.csv) by a rule of cli/pick.h and
+ * writes it as a controller parameter file (cli/params_io.h) with the run's
+ * fixed settings (RUN/manifest.ini [settings]) and its provenance.  Nothing
+ * is re-optimised: the same pick gives the same bytes.  Every check runs
+ * before the file is written (atomically); bad input prints one line on
+ * stderr ("FILE:LINE: ..." for a file, "pmopt pick: ..." otherwise), exits 2
+ * and writes nothing.
  */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "cli_util.h"
 #include "cmds.h"
+#include "params_io.h"
+#include "pick.h"
+
+#define PICK_CMD "pick"
+
+static void pick_usage(FILE *out)
+{
+    fprintf(out,
+            "usage: pmopt pick RUN --by RULE [--out PARAMS.ini]\n\n"
+            "Chooses one row of RUN/front.csv (the feasible non-dominated rows of 'pmopt\n"
+            "optimize') and writes its controller parameters, with the fixed settings of\n"
+            "RUN/manifest.ini and a provenance line, as PARAMS.ini (default RUN/picked.ini)\n"
+            "for 'pmopt simulate --params' and 'pmopt codegen'.  Never re-optimises.\n\n"
+            "Objectives: f1_<what> (fuel-cell energy or hydrogen), f2_penalty (SoC\n"
+            "deviation) and an optional f3_<what>, each normalised over the front to\n"
+            "fn = (f - min) / (max - min) in [0, 1] (0 for a constant objective).\n\n"
+            "RULE:\n"
+            "  knee               the row farthest below the line (plane) through the\n"
+            "                     extreme points (the minimum of each objective) in\n"
+            "                     normalised space; with fewer than 3 rows, a degenerate\n"
+            "                     or a straight/concave front: the row nearest (0,0)\n"
+            "  weights=W1,W2[,W3] minimum of sum w_i fn_i, weights >= 0 (not all 0),\n"
+            "                     divided by their sum; one weight per objective\n"
+            "  epsilon=F2MAX      minimum f1 among the rows with f2_penalty <= F2MAX\n"
+            "  index=K            the row whose 'row' column is K\n"
+            "Ties go to the lower row number.\n\n"
+            "The paper's priority cases (Moulik & Soeffker 2016, section 7, fig 24):\n"
+            "  Case 1  the balance NSGA-II ends with               --by knee\n"
+            "  Case 2  high priority on fuel, less on Delta SoC    --by weights=0.8,0.2\n"
+            "  Case 3  highest priority on fuel, least on Delta SoC --by weights=1,0\n"
+            "          (the row of minimum f1)\n\n"
+            "  --out PARAMS.ini   file to write (atomically); default RUN/picked.ini\n\n"
+            "Prints row, by, the objectives (dyn_* when re-simulated) and out on stdout.\n"
+            "Exit status: 0 written, 2 bad input (nothing written).\n");
+}
+
+/* One line on stderr: file messages as they are, the others prefixed. */
+static int pick_error(const pmo_err *err)
+{
+    if (err->code == PMO_ERR_ARG || err->code == PMO_ERR_RANGE || err->code == PMO_ERR_NOMEM) {
+        size_t n = strcspn(err->msg, "\n");
+        fprintf(stderr, "pmopt %s: %.*s\n", PICK_CMD, (int)n, err->msg);
+        return PMOPT_EXIT_INPUT;
+    }
+    return pmopt_cli_input_error(err);
+}
+
+static bool same_path(const char *a, const char *run, const char *file)
+{
+    char b[PMOPT_PICK_PATH_LEN + 32];
+    snprintf(b, sizeof b, "%s/%s", run, file);
+    return strcmp(a, b) == 0;
+}
 
 int pmopt_cmd_pick(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "pmopt pick: not built yet\n");
-    return PMOPT_EXIT_INPUT;
+    if (pmopt_cli_wants_help(argc, argv)) {
+        pick_usage(stdout);
+        return PMOPT_EXIT_OK;
+    }
+    const char *run_dir = NULL, *by = NULL, *out_path = NULL;
+    for (int i = 1; i < argc; ++i) {
+        const char *v = NULL;
+        if (pmopt_cli_option(argc, argv, &i, "--by", &v)) {
+            if (v == NULL) {
+                return pmopt_cli_usage_error(PICK_CMD, "--by needs a rule (knee, "
+                                                       "weights=W1,W2, epsilon=F2MAX, index=K)");
+            }
+            if (by != NULL) {
+                return pmopt_cli_usage_error(PICK_CMD, "--by given twice");
+            }
+            by = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
+            if (v == NULL || v[0] == '\0') {
+                return pmopt_cli_usage_error(PICK_CMD, "--out needs a file name");
+            }
+            out_path = v;
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return pmopt_cli_usage_error(PICK_CMD, "unknown option '%s'", argv[i]);
+        } else if (run_dir == NULL) {
+            run_dir = argv[i];
+        } else {
+            return pmopt_cli_usage_error(PICK_CMD, "more than one run directory ('%s')", argv[i]);
+        }
+    }
+    if (run_dir == NULL || run_dir[0] == '\0') {
+        return pmopt_cli_usage_error(PICK_CMD, "no run directory given");
+    }
+    if (by == NULL) {
+        return pmopt_cli_usage_error(PICK_CMD, "--by RULE is required");
+    }
+
+    pmo_err err;
+    pmo_err_clear(&err);
+    pmopt_pick_expr ex;
+    if (pmopt_pick_parse(by, &ex, &err) != PMO_OK) {
+        return pick_error(&err);
+    }
+    char default_out[PMOPT_PICK_PATH_LEN + 16];
+    if (out_path == NULL) {
+        int n = snprintf(default_out, sizeof default_out, "%s/picked.ini", run_dir);
+        if (n < 0 || (size_t)n >= sizeof default_out) {
+            return pmopt_cli_usage_error(PICK_CMD, "run directory name too long");
+        }
+        out_path = default_out;
+    }
+    if (same_path(out_path, run_dir, "front.csv") || same_path(out_path, run_dir, "manifest.ini")) {
+        return pmopt_cli_usage_error(PICK_CMD, "--out '%s' would overwrite the run's own file",
+                                     out_path);
+    }
+
+    pmopt_params_file *pf = malloc(sizeof *pf);
+    pmopt_pick_result *res = malloc(sizeof *res);
+    int rc = PMOPT_EXIT_OK;
+    if (pf == NULL || res == NULL) {
+        pmo_fail(&err, PMO_ERR_NOMEM, "out of memory");
+        rc = pick_error(&err);
+        goto done;
+    }
+    if (pmopt_pick_from_run(run_dir, &ex, pf, res, &err) != PMO_OK) {
+        rc = pick_error(&err);
+        goto done;
+    }
+    if (pmopt_params_write(out_path, pf, &err) != PMO_OK) {
+        fprintf(stderr, "pmopt %s: cannot write %s\n", PICK_CMD, err.msg);
+        rc = PMOPT_EXIT_INPUT;
+        goto done;
+    }
+    printf("row=%zu\n", res->row);
+    printf("by=%s\n", ex.text);
+    for (size_t i = 0; i < res->n_obj; ++i) {
+        printf("%s=%.17g\n", res->name[i], res->f[i]);
+    }
+    for (size_t i = 0; i < res->n_obj; ++i) {
+        if (isfinite(res->dyn[i])) {
+            printf("%s=%.17g\n", res->dyn_name[i], res->dyn[i]);
+        }
+    }
+    printf("out=%s\n", out_path);
+done:
+    free(res);
+    free(pf);
+    return rc;
 }

@@ -1,0 +1,858 @@
+/*
+ * pick.c -- choosing one point of a campaign's Pareto front (pick.h has the
+ * rules and their exact definitions).  The front is small (one population's
+ * non-dominated rows): every rule is one pass over the rows in increasing
+ * 'row' order, so the lower row number wins every tie without comparing
+ * doubles for equality.  The knee's hyperplane through the M <= 3 extreme
+ * points is an M x M linear solve by Gaussian elimination with partial
+ * pivoting.  Objective values are in the front's own units (f1 in kJ or g,
+ * f2_penalty dimensionless); distances are in normalised units.
+ */
+#include "pick.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cfg.h"
+
+/* Normalised distances below this count as zero (on the hyperplane). */
+#define PICK_KNEE_TOL 1e-12
+/* Pivots below this mean the extremes do not span a hyperplane. */
+#define PICK_PIVOT_TOL 1e-12
+/* inih's line limit (cfg.h) is well above any manifest line we keep. */
+#define PICK_MANIFEST_MAX_BYTES (1u << 20)
+
+static const char *const pick_expected =
+    "expected knee, weights=W1,W2[,W3], epsilon=F2MAX or index=K";
+
+/* ---- number formatting ---- */
+
+/* Shortest %.Ng (N = 1..17) that reads back to the same double. */
+static void fmt_shortest(double v, char *buf, size_t n)
+{
+    for (int p = 1; p <= 17; ++p) {
+        snprintf(buf, n, "%.*g", p, v);
+        double back = strtod(buf, NULL);
+        if (memcmp(&back, &v, sizeof v) == 0) {
+            return;
+        }
+    }
+    snprintf(buf, n, "%.17g", v);
+}
+
+/* ---- --by expressions ---- */
+
+static pmo_status parse_weights(const char *text, const char *list, pmopt_pick_expr *ex,
+                                pmo_err *err)
+{
+    size_t n = 0;
+    double sum = 0.0;
+    const char *p = list;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        if (n == PMOPT_PICK_MAX_OBJ) {
+            return pmo_fail(err, PMO_ERR_ARG, "--by '%s': more than %d weights (%s)", text,
+                            PMOPT_PICK_MAX_OBJ, pick_expected);
+        }
+        char buf[64];
+        double w = 0.0;
+        if (len == 0 || len >= sizeof buf) {
+            return pmo_fail(err, PMO_ERR_ARG, "--by '%s': weight %zu is empty or too long (%s)",
+                            text, n + 1, pick_expected);
+        }
+        memcpy(buf, p, len);
+        buf[len] = '\0';
+        if (!cfg_parse_double(buf, &w)) {
+            return pmo_fail(err, PMO_ERR_ARG,
+                            "--by '%s': weight %zu '%s' is not a number (expected finite "
+                            "weights >= 0, one per objective)",
+                            text, n + 1, buf);
+        }
+        if (w < 0.0) {
+            return pmo_fail(err, PMO_ERR_ARG,
+                            "--by '%s': weight %zu is negative (expected weights >= 0)", text,
+                            n + 1);
+        }
+        ex->weights[n++] = w;
+        sum += w;
+        if (comma == NULL) {
+            break;
+        }
+        p = comma + 1;
+    }
+    if (n < 2) {
+        return pmo_fail(err, PMO_ERR_ARG,
+                        "--by '%s': %zu weight (expected one per objective: W1,W2 or W1,W2,W3)",
+                        text, n);
+    }
+    if (!(sum > 0.0) || !isfinite(sum)) {
+        return pmo_fail(err, PMO_ERR_ARG,
+                        "--by '%s': the weights sum to %g (expected weights >= 0, not all 0)",
+                        text, sum);
+    }
+    ex->n_weights = n;
+    size_t w = (size_t)snprintf(ex->text, sizeof ex->text, "weights=");
+    for (size_t i = 0; i < n && w < sizeof ex->text; ++i) {
+        char num[32];
+        fmt_shortest(ex->weights[i], num, sizeof num);
+        w += (size_t)snprintf(ex->text + w, sizeof ex->text - w, "%s%s", i > 0 ? "," : "", num);
+    }
+    return PMO_OK;
+}
+
+pmo_status pmopt_pick_parse(const char *text, pmopt_pick_expr *ex, pmo_err *err)
+{
+    memset(ex, 0, sizeof *ex);
+    if (text == NULL || text[0] == '\0') {
+        return pmo_fail(err, PMO_ERR_ARG, "--by '': empty rule (%s)", pick_expected);
+    }
+    if (strlen(text) >= PMOPT_PICK_TEXT_LEN) {
+        return pmo_fail(err, PMO_ERR_ARG, "--by: expression of %zu characters (expected < %d)",
+                        strlen(text), PMOPT_PICK_TEXT_LEN);
+    }
+    if (strcmp(text, "knee") == 0) {
+        ex->rule = PMOPT_PICK_KNEE;
+        snprintf(ex->text, sizeof ex->text, "knee");
+        return PMO_OK;
+    }
+    if (strncmp(text, "weights=", 8) == 0) {
+        ex->rule = PMOPT_PICK_WEIGHTS;
+        return parse_weights(text, text + 8, ex, err);
+    }
+    if (strncmp(text, "epsilon=", 8) == 0) {
+        ex->rule = PMOPT_PICK_EPSILON;
+        if (!cfg_parse_double(text + 8, &ex->f2_max)) {
+            return pmo_fail(err, PMO_ERR_ARG,
+                            "--by '%s': F2MAX '%s' is not a number (expected epsilon=F2MAX, "
+                            "the largest f2_penalty allowed)",
+                            text, text + 8);
+        }
+        char num[32];
+        fmt_shortest(ex->f2_max, num, sizeof num);
+        snprintf(ex->text, sizeof ex->text, "epsilon=%s", num);
+        return PMO_OK;
+    }
+    if (strncmp(text, "index=", 6) == 0) {
+        ex->rule = PMOPT_PICK_INDEX;
+        const char *k = text + 6;
+        size_t v = 0, nd = 0;
+        for (; k[nd] >= '0' && k[nd] <= '9'; ++nd) {
+            if (v > PMOPT_PICK_MAX_ROW) {
+                break;
+            }
+            v = v * 10 + (size_t)(k[nd] - '0');
+        }
+        if (nd == 0 || k[nd] != '\0' || v > PMOPT_PICK_MAX_ROW) {
+            return pmo_fail(err, PMO_ERR_ARG,
+                            "--by '%s': K '%s' is not a row number (expected index=K, K a "
+                            "decimal integer 0 .. %u)",
+                            text, k, PMOPT_PICK_MAX_ROW);
+        }
+        ex->index = v;
+        snprintf(ex->text, sizeof ex->text, "index=%zu", v);
+        return PMO_OK;
+    }
+    return pmo_fail(err, PMO_ERR_ARG, "--by '%s': unknown rule (%s)", text, pick_expected);
+}
+
+/* ---- the front ---- */
+
+typedef struct row_order {
+    size_t row;
+    size_t index;
+} row_order;
+
+static int row_order_cmp(const void *a, const void *b)
+{
+    const row_order *x = a, *y = b;
+    return x->row < y->row ? -1 : x->row > y->row ? 1 : 0;
+}
+
+/* The data rows sorted by their 'row' value (checked by find_objectives). */
+static pmo_status sorted_rows(const pmopt_front *fr, size_t row_col, row_order **out,
+                              pmo_err *err)
+{
+    row_order *o = malloc(fr->n_rows * sizeof *o);
+    if (o == NULL) {
+        return pmo_fail(err, PMO_ERR_NOMEM, "pick: out of memory for %zu rows", fr->n_rows);
+    }
+    for (size_t r = 0; r < fr->n_rows; ++r) {
+        o[r].row = (size_t)pmopt_front_at(fr, r, row_col);
+        o[r].index = r;
+    }
+    qsort(o, fr->n_rows, sizeof *o, row_order_cmp);
+    *out = o;
+    return PMO_OK;
+}
+
+/* "f<digits>_" prefix: the objective number, else 0. */
+static unsigned objective_number(const char *name)
+{
+    if (name[0] != 'f' || name[1] < '1' || name[1] > '9') {
+        return 0;
+    }
+    unsigned k = 0;
+    size_t i = 1;
+    for (; name[i] >= '0' && name[i] <= '9' && k < 1000; ++i) {
+        k = k * 10 + (unsigned)(name[i] - '0');
+    }
+    return name[i] == '_' ? k : 0;
+}
+
+pmo_status pmopt_pick_find_objectives(const pmopt_front *fr, const char *name,
+                                      pmopt_pick_objectives *obj, pmo_err *err)
+{
+    memset(obj, 0, sizeof *obj);
+    bool have[PMOPT_PICK_MAX_OBJ] = {false, false, false};
+    for (size_t c = 0; c < fr->n_cols; ++c) {
+        unsigned k = objective_number(fr->names[c]);
+        if (k == 0) {
+            continue;
+        }
+        if (k > PMOPT_PICK_MAX_OBJ) {
+            return pmo_fail(err, PMO_ERR_PARSE,
+                            "%s:1: objective column '%s' (expected at most %d objectives: "
+                            "f1_<what>, f2_penalty, f3_<what>)",
+                            name, fr->names[c], PMOPT_PICK_MAX_OBJ);
+        }
+        if (k == 2 && strcmp(fr->names[c], "f2_penalty") != 0) {
+            return pmo_fail(err, PMO_ERR_PARSE, "%s:1: column '%s' (expected f2_penalty)", name,
+                            fr->names[c]);
+        }
+        if (have[k - 1]) {
+            return pmo_fail(err, PMO_ERR_PARSE,
+                            "%s:1: second f%u objective column '%s' (expected one)", name, k,
+                            fr->names[c]);
+        }
+        have[k - 1] = true;
+        obj->col[k - 1] = c;
+    }
+    if (!have[0] || !have[1]) {
+        return pmo_fail(err, PMO_ERR_PARSE,
+                        "%s:1: no %s column (expected the objectives f1_<what> and f2_penalty)",
+                        name, !have[0] ? "f1_<what>" : "f2_penalty");
+    }
+    obj->n_obj = have[2] ? 3 : 2;
+    obj->row_col = 0;
+    for (size_t i = 0; i < obj->n_obj; ++i) {
+        char dyn[PMOPT_FRONT_NAME_LEN + 8];
+        snprintf(dyn, sizeof dyn, "dyn_%s", fr->names[obj->col[i]]);
+        obj->dyn_col[i] = pmopt_front_col(fr, dyn);
+    }
+    for (size_t i = obj->n_obj; i < PMOPT_PICK_MAX_OBJ; ++i) {
+        obj->dyn_col[i] = -1;
+    }
+    if (fr->n_rows == 0) {
+        return pmo_fail(err, PMO_ERR_PARSE,
+                        "%s:1: the front has no rows (expected at least one feasible "
+                        "non-dominated row)",
+                        name);
+    }
+    for (size_t r = 0; r < fr->n_rows; ++r) {
+        double v = pmopt_front_at(fr, r, obj->row_col), ip = 0.0;
+        if (!(v >= 0.0 && v <= (double)PMOPT_PICK_MAX_ROW) || modf(v, &ip) != 0.0) {
+            return pmo_fail(err, PMO_ERR_PARSE,
+                            "%s:%zu: row %g (expected an integer 0 .. %u)", name, r + 2, v,
+                            PMOPT_PICK_MAX_ROW);
+        }
+        for (size_t i = 0; i < obj->n_obj; ++i) {
+            double f = pmopt_front_at(fr, r, obj->col[i]);
+            if (!isfinite(f)) {
+                return pmo_fail(err, PMO_ERR_PARSE,
+                                "%s:%zu: %s is %g (expected a finite objective value)", name,
+                                r + 2, fr->names[obj->col[i]], f);
+            }
+        }
+    }
+    row_order *o = NULL;
+    pmo_status st = sorted_rows(fr, obj->row_col, &o, err);
+    if (st != PMO_OK) {
+        return st;
+    }
+    for (size_t k = 1; k < fr->n_rows; ++k) {
+        if (o[k].row == o[k - 1].row) {
+            size_t a = o[k].index < o[k - 1].index ? o[k].index : o[k - 1].index;
+            size_t b = o[k].index < o[k - 1].index ? o[k - 1].index : o[k].index;
+            st = pmo_fail(err, PMO_ERR_PARSE,
+                          "%s:%zu: row %zu repeats line %zu (expected distinct row numbers)",
+                          name, b + 2, o[k].row, a + 2);
+            break;
+        }
+    }
+    free(o);
+    return st;
+}
+
+pmo_status pmopt_pick_find_vars(const pmopt_front *fr, const char *name,
+                                size_t var_col[PM_N_VEC], pmo_err *err)
+{
+    for (size_t i = 0; i < PM_N_VEC; ++i) {
+        const char *field = pm_field(i)->name;
+        long c = pmopt_front_col(fr, field);
+        if (c < 0) {
+            return pmo_fail(err, PMO_ERR_PARSE,
+                            "%s:1: no column '%s' (expected all %d decision variables of pm.h "
+                            "after 'row')",
+                            name, field, PM_N_VEC);
+        }
+        var_col[i] = (size_t)c;
+    }
+    return PMO_OK;
+}
+
+/* ---- selection ---- */
+
+typedef struct pick_norm {
+    double lo[PMOPT_PICK_MAX_OBJ];
+    double span[PMOPT_PICK_MAX_OBJ]; /* max - min; 0 for a constant objective */
+} pick_norm;
+
+static void norm_init(const pmopt_front *fr, const pmopt_pick_objectives *obj, pick_norm *nm)
+{
+    for (size_t i = 0; i < obj->n_obj; ++i) {
+        double lo = pmopt_front_at(fr, 0, obj->col[i]), hi = lo;
+        for (size_t r = 1; r < fr->n_rows; ++r) {
+            double f = pmopt_front_at(fr, r, obj->col[i]);
+            lo = f < lo ? f : lo;
+            hi = f > hi ? f : hi;
+        }
+        nm->lo[i] = lo;
+        nm->span[i] = hi - lo;
+    }
+}
+
+static double norm_at(const pmopt_front *fr, const pmopt_pick_objectives *obj,
+                      const pick_norm *nm, size_t r, size_t i)
+{
+    if (!(nm->span[i] > 0.0)) {
+        return 0.0;
+    }
+    return (pmopt_front_at(fr, r, obj->col[i]) - nm->lo[i]) / nm->span[i];
+}
+
+static size_t pick_utopia(const pmopt_front *fr, const pmopt_pick_objectives *obj,
+                          const pick_norm *nm, const row_order *o)
+{
+    size_t best = o[0].index;
+    double best_d2 = INFINITY;
+    for (size_t k = 0; k < fr->n_rows; ++k) {
+        double d2 = 0.0;
+        for (size_t i = 0; i < obj->n_obj; ++i) {
+            double u = norm_at(fr, obj, nm, o[k].index, i);
+            d2 += u * u;
+        }
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best = o[k].index;
+        }
+    }
+    return best;
+}
+
+/* Solves a x = 1 (m <= 3) in place; false when a pivot is below the tolerance. */
+static bool solve_ones(double a[PMOPT_PICK_MAX_OBJ][PMOPT_PICK_MAX_OBJ], size_t m,
+                       double x[PMOPT_PICK_MAX_OBJ])
+{
+    double b[PMOPT_PICK_MAX_OBJ] = {1.0, 1.0, 1.0};
+    for (size_t c = 0; c < m; ++c) {
+        size_t p = c;
+        for (size_t r = c + 1; r < m; ++r) {
+            if (fabs(a[r][c]) > fabs(a[p][c])) {
+                p = r;
+            }
+        }
+        if (!(fabs(a[p][c]) >= PICK_PIVOT_TOL)) {
+            return false;
+        }
+        if (p != c) {
+            for (size_t j = 0; j < m; ++j) {
+                double t = a[c][j];
+                a[c][j] = a[p][j];
+                a[p][j] = t;
+            }
+            double t = b[c];
+            b[c] = b[p];
+            b[p] = t;
+        }
+        for (size_t r = c + 1; r < m; ++r) {
+            double f = a[r][c] / a[c][c];
+            for (size_t j = c; j < m; ++j) {
+                a[r][j] -= f * a[c][j];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for (size_t c = m; c-- > 0;) {
+        double s = b[c];
+        for (size_t j = c + 1; j < m; ++j) {
+            s -= a[c][j] * x[j];
+        }
+        x[c] = s / a[c][c];
+    }
+    return true;
+}
+
+static size_t pick_knee(const pmopt_front *fr, const pmopt_pick_objectives *obj,
+                        const pick_norm *nm, const row_order *o)
+{
+    const size_t m = obj->n_obj;
+    if (fr->n_rows < 3) {
+        return pick_utopia(fr, obj, nm, o);
+    }
+    for (size_t i = 0; i < m; ++i) {
+        if (!(nm->span[i] > 0.0)) {
+            return pick_utopia(fr, obj, nm, o);
+        }
+    }
+    /* extreme point of objective i: its minimum (lowest row on ties) */
+    double a[PMOPT_PICK_MAX_OBJ][PMOPT_PICK_MAX_OBJ];
+    for (size_t i = 0; i < m; ++i) {
+        size_t e = o[0].index;
+        double best = INFINITY;
+        for (size_t k = 0; k < fr->n_rows; ++k) {
+            double f = pmopt_front_at(fr, o[k].index, obj->col[i]);
+            if (f < best) {
+                best = f;
+                e = o[k].index;
+            }
+        }
+        for (size_t j = 0; j < m; ++j) {
+            a[i][j] = norm_at(fr, obj, nm, e, j);
+        }
+    }
+    double n[PMOPT_PICK_MAX_OBJ] = {0.0, 0.0, 0.0};
+    if (!solve_ones(a, m, n)) {
+        return pick_utopia(fr, obj, nm, o);
+    }
+    double len = 0.0;
+    for (size_t j = 0; j < m; ++j) {
+        len += n[j] * n[j];
+    }
+    len = sqrt(len);
+    size_t knee = o[0].index;
+    double best_d = -INFINITY;
+    for (size_t k = 0; k < fr->n_rows; ++k) {
+        double dot = 0.0;
+        for (size_t j = 0; j < m; ++j) {
+            dot += n[j] * norm_at(fr, obj, nm, o[k].index, j);
+        }
+        double d = (1.0 - dot) / len;
+        if (d > best_d) {
+            best_d = d;
+            knee = o[k].index;
+        }
+    }
+    if (!(best_d > PICK_KNEE_TOL)) {
+        return pick_utopia(fr, obj, nm, o);
+    }
+    return knee;
+}
+
+pmo_status pmopt_pick_select(const pmopt_front *fr, const pmopt_pick_objectives *obj,
+                             const pmopt_pick_expr *ex, size_t *index, pmo_err *err)
+{
+    if (fr->n_rows == 0) {
+        return pmo_fail(err, PMO_ERR_RANGE, "--by '%s' selects nothing (the front is empty)",
+                        ex->text);
+    }
+    if (ex->rule == PMOPT_PICK_WEIGHTS && ex->n_weights != obj->n_obj) {
+        return pmo_fail(err, PMO_ERR_ARG,
+                        "--by '%s': %zu weights for %zu objectives (expected one weight per "
+                        "objective column)",
+                        ex->text, ex->n_weights, obj->n_obj);
+    }
+    row_order *o = NULL;
+    pmo_status st = sorted_rows(fr, obj->row_col, &o, err);
+    if (st != PMO_OK) {
+        return st;
+    }
+    pick_norm nm;
+    norm_init(fr, obj, &nm);
+    bool found = false;
+    size_t choice = 0;
+    switch (ex->rule) {
+    case PMOPT_PICK_KNEE:
+        choice = pick_knee(fr, obj, &nm, o);
+        found = true;
+        break;
+    case PMOPT_PICK_WEIGHTS: {
+        double sum = 0.0;
+        for (size_t i = 0; i < ex->n_weights; ++i) {
+            sum += ex->weights[i];
+        }
+        double best = INFINITY;
+        for (size_t k = 0; k < fr->n_rows; ++k) {
+            double s = 0.0;
+            for (size_t i = 0; i < obj->n_obj; ++i) {
+                s += ex->weights[i] / sum * norm_at(fr, obj, &nm, o[k].index, i);
+            }
+            if (s < best) {
+                best = s;
+                choice = o[k].index;
+                found = true;
+            }
+        }
+        break;
+    }
+    case PMOPT_PICK_EPSILON: {
+        double best = INFINITY, f2_min = INFINITY;
+        for (size_t k = 0; k < fr->n_rows; ++k) {
+            double f1 = pmopt_front_at(fr, o[k].index, obj->col[0]);
+            double f2 = pmopt_front_at(fr, o[k].index, obj->col[1]);
+            f2_min = f2 < f2_min ? f2 : f2_min;
+            if (f2 <= ex->f2_max && (!found || f1 < best)) {
+                best = f1;
+                choice = o[k].index;
+                found = true;
+            }
+        }
+        if (!found) {
+            st = pmo_fail(err, PMO_ERR_RANGE,
+                          "--by '%s' selects nothing (no row has f2_penalty <= %g; the "
+                          "smallest on the front is %.17g)",
+                          ex->text, ex->f2_max, f2_min);
+        }
+        break;
+    }
+    case PMOPT_PICK_INDEX:
+        for (size_t k = 0; k < fr->n_rows && !found; ++k) {
+            if (o[k].row == ex->index) {
+                choice = o[k].index;
+                found = true;
+            }
+        }
+        if (!found) {
+            st = pmo_fail(err, PMO_ERR_RANGE,
+                          "--by '%s' selects nothing (no row %zu; the front has %zu rows "
+                          "numbered %zu .. %zu)",
+                          ex->text, ex->index, fr->n_rows, o[0].row, o[fr->n_rows - 1].row);
+        }
+        break;
+    }
+    free(o);
+    if (st == PMO_OK) {
+        *index = choice;
+    }
+    return st;
+}
+
+/* ---- manifest.ini ---- */
+
+/* The [run] keys that pick reads; the campaign's others are skipped. */
+static bool manifest_run_key_used(const char *key, size_t len)
+{
+    static const char *const used[] = {"config", "config_hash", "seed", "f1"};
+    for (size_t i = 0; i < sizeof used / sizeof used[0]; ++i) {
+        if (strlen(used[i]) == len && strncmp(key, used[i], len) == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/*
+ * Blanks (in place, keeping the line count so that cfg's line numbers stay
+ * right) every line of a section other than [run] and [settings], and the
+ * lines of [run] keys that pick does not use, with their indented
+ * continuation lines.
+ */
+static void manifest_filter(char *text, size_t len)
+{
+    enum { KEEP_ALL, DROP_ALL, RUN } where = KEEP_ALL;
+    bool dropping_value = false;
+    size_t pos = 0;
+    while (pos < len) {
+        char *line = text + pos;
+        char *nl = memchr(line, '\n', len - pos);
+        size_t n = nl != NULL ? (size_t)(nl - line) : len - pos;
+        pos += n + (nl != NULL ? 1 : 0);
+        size_t s = 0;
+        while (s < n && (line[s] == ' ' || line[s] == '\t' || line[s] == '\r')) {
+            ++s;
+        }
+        bool blank_or_comment = s == n || line[s] == ';' || line[s] == '#';
+        bool drop = false;
+        if (blank_or_comment) {
+            drop = where == DROP_ALL;
+        } else if (s > 0 && dropping_value) {
+            drop = true; /* continuation of a skipped value */
+        } else if (line[s] == '[') {
+            const char *end = memchr(line + s, ']', n - s);
+            size_t name_len = end != NULL ? (size_t)(end - line - s - 1) : 0;
+            const char *sec = line + s + 1;
+            if (end == NULL) {
+                where = KEEP_ALL; /* let cfg report the broken header */
+            } else if (name_len == 3 && strncmp(sec, "run", 3) == 0) {
+                where = RUN;
+            } else if (name_len == 8 && strncmp(sec, "settings", 8) == 0) {
+                where = KEEP_ALL;
+            } else {
+                where = DROP_ALL;
+                drop = true;
+            }
+            dropping_value = false;
+        } else if (where == DROP_ALL) {
+            drop = true;
+            dropping_value = true;
+        } else if (where == RUN) {
+            size_t e = s;
+            while (e < n && line[e] != '=' && line[e] != ':') {
+                ++e;
+            }
+            size_t k = e;
+            while (k > s && (line[k - 1] == ' ' || line[k - 1] == '\t')) {
+                --k;
+            }
+            drop = e < n && !manifest_run_key_used(line + s, k - s);
+            dropping_value = drop;
+        } else {
+            dropping_value = false;
+        }
+        if (drop) {
+            memset(line, ' ', n);
+        }
+    }
+}
+
+pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, pmo_err *err)
+{
+    memset(man, 0, sizeof *man);
+    pm_params_nonoptimal(&man->settings);
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO,
+                        "%s:0: cannot open (expected the manifest.ini of a 'pmopt optimize' run)",
+                        path);
+    }
+    char *text = malloc(PICK_MANIFEST_MAX_BYTES + 1);
+    if (text == NULL) {
+        fclose(fp);
+        return pmo_fail(err, PMO_ERR_NOMEM, "%s: out of memory", path);
+    }
+    size_t len = fread(text, 1, PICK_MANIFEST_MAX_BYTES + 1, fp);
+    bool bad = ferror(fp) != 0;
+    fclose(fp);
+    if (bad || len > PICK_MANIFEST_MAX_BYTES) {
+        free(text);
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: %s", path,
+                        bad ? "read error" : "larger than 1 MiB (expected a manifest.ini)");
+    }
+    text[len] = '\0';
+    if (memchr(text, '\0', len) != NULL) {
+        free(text);
+        return pmo_fail(err, PMO_ERR_PARSE, "%s:1: NUL byte (expected an INI text file)", path);
+    }
+    manifest_filter(text, len);
+
+    cfg_key run_keys[4];
+    memset(run_keys, 0, sizeof run_keys);
+    run_keys[0] = (cfg_key){.key = "config", .type = CFG_STRING, .required = true,
+                            .offset = offsetof(pmopt_pick_manifest, config),
+                            .capacity = sizeof man->config, .help = "config of the run"};
+    run_keys[1] = (cfg_key){.key = "config_hash", .type = CFG_STRING,
+                            .offset = offsetof(pmopt_pick_manifest, config_hash),
+                            .capacity = sizeof man->config_hash, .help = "hash of the config"};
+    run_keys[2] = (cfg_key){.key = "seed", .type = CFG_STRING,
+                            .offset = offsetof(pmopt_pick_manifest, seed),
+                            .capacity = sizeof man->seed, .help = "seed of the run"};
+    run_keys[3] = (cfg_key){.key = "f1", .type = CFG_STRING,
+                            .offset = offsetof(pmopt_pick_manifest, f1),
+                            .capacity = sizeof man->f1, .help = "f1 column name"};
+    cfg_key set_keys[PM_N_SETTINGS];
+    memset(set_keys, 0, sizeof set_keys);
+    for (size_t i = 0; i < PM_N_SETTINGS; ++i) {
+        const pm_field_desc *fd = pm_field(PM_N_VEC + i);
+        bool ts = strcmp(fd->key, "ts_s") == 0;
+        set_keys[i] = (cfg_key){.key = fd->key, .type = CFG_DOUBLE,
+                                .offset = offsetof(pmopt_pick_manifest, settings) + fd->offset,
+                                .min = ts ? 1e-6 : -1e6, .max = ts ? 10.0 : 1e6,
+                                .help = fd->name};
+    }
+    cfg_binding bind[2] = {
+        {"run", man, run_keys, 4, false},
+        {"settings", man, set_keys, PM_N_SETTINGS, true},
+    };
+    pmo_status st = cfg_parse_string(text, path, bind, 2, err);
+    if (st == PMO_OK) {
+        /* the settings alone, with the non-optimal set's variables */
+        pm_params probe;
+        pm_params_nonoptimal(&probe);
+        for (size_t i = PM_N_VEC; i < PM_N_FIELDS; ++i) {
+            const pm_field_desc *fd = pm_field(i);
+            memcpy((char *)&probe + fd->offset, (const char *)&man->settings + fd->offset,
+                   sizeof(pm_real));
+        }
+        size_t bad_field = 0;
+        pm_status ps = pm_params_validate(&probe, &bad_field);
+        if (ps != PM_OK && bad_field >= PM_N_VEC) {
+            const char *key = pm_field(bad_field)->key;
+            size_t line = cfg_find_line(text, len, "settings", key);
+            st = pmo_fail(err, PMO_ERR_PARSE,
+                          "%s:%zu: [settings] %s: %s (expected ts_s > 0, i_deadband_A >= 0, 0 "
+                          "<= i_hyst_A <= i_deadband_A, soc_hyst >= 0)",
+                          path, line != 0 ? line : 1, key, pm_status_str(ps));
+        }
+    }
+    free(text);
+    if (st != PMO_OK) {
+        pm_params_nonoptimal(&man->settings);
+    }
+    return st;
+}
+
+/* ---- the parameter set ---- */
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+static void append(char *buf, size_t cap, size_t *w, const char *fmt, ...)
+{
+    if (*w < cap) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(buf + *w, cap - *w, fmt, ap);
+        va_end(ap);
+        *w += n > 0 ? (size_t)n : 0;
+    }
+}
+
+static const char *section_of(size_t i)
+{
+    const pm_field_desc *fd = pm_field(i);
+    if (fd->mode != PM_MODE_NONE) {
+        return "mode";
+    }
+    if (i >= PM_N_VEC) {
+        return "settings";
+    }
+    return strstr(fd->key, "_init") != NULL ? "init" : "bounds";
+}
+
+pmo_status pmopt_pick_build(const pmopt_front *fr, const char *name,
+                            const pmopt_pick_objectives *obj, const size_t var_col[PM_N_VEC],
+                            size_t index, const pmopt_pick_manifest *man, const char *run_dir,
+                            const pmopt_pick_expr *ex, pmopt_params_file *pf,
+                            pmopt_pick_result *res, pmo_err *err)
+{
+    if (index >= fr->n_rows) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s: row index %zu of %zu", name, index, fr->n_rows);
+    }
+    memset(res, 0, sizeof *res);
+    res->index = index;
+    res->line = index + 2;
+    res->row = (size_t)pmopt_front_at(fr, index, obj->row_col);
+    res->n_obj = obj->n_obj;
+    for (size_t i = 0; i < obj->n_obj; ++i) {
+        snprintf(res->name[i], sizeof res->name[i], "%s", fr->names[obj->col[i]]);
+        res->f[i] = pmopt_front_at(fr, index, obj->col[i]);
+        res->dyn[i] = NAN;
+        if (obj->dyn_col[i] >= 0) {
+            snprintf(res->dyn_name[i], sizeof res->dyn_name[i], "%s",
+                     fr->names[obj->dyn_col[i]]);
+            res->dyn[i] = pmopt_front_at(fr, index, (size_t)obj->dyn_col[i]);
+        }
+    }
+
+    pm_real x[PM_N_VEC];
+    for (size_t i = 0; i < PM_N_VEC; ++i) {
+        x[i] = pmopt_front_at(fr, index, var_col[i]);
+    }
+    pmopt_params_file out;
+    memset(&out, 0, sizeof out);
+    out.params = man->settings;
+    pm_params_from_vector(&out.params, x);
+    size_t bad = 0;
+    pm_status ps = pm_params_validate(&out.params, &bad);
+    if (ps != PM_OK) {
+        const pm_field_desc *fd = pm_field(bad);
+        return pmo_fail(err, PMO_ERR_PARSE,
+                        "%s:%zu: row %zu: %s (%s%s): %s (expected a set that pm_params_validate "
+                        "accepts: i_bat_min_A <= i_bat_max_A, b_min < b_max, sc_min <= "
+                        "sc_opt_low < sc_opt_high <= sc_max, ...)",
+                        name, res->line, res->row, fd != NULL ? fd->name : "?",
+                        fd != NULL ? section_of(bad) : "?",
+                        bad >= PM_N_VEC ? ", from manifest.ini [settings]" : "",
+                        pm_status_str(ps));
+    }
+
+    /* provenance: the identifying items first (params_io cuts long lines) */
+    char *p = out.provenance;
+    const size_t cap = sizeof out.provenance;
+    size_t w = 0;
+    char num[64];
+    append(p, cap, &w, "run=%s row=%zu", run_dir, res->row);
+    append(p, cap, &w, " by=%s", ex->text);
+    for (size_t i = 0; i < res->n_obj; ++i) {
+        snprintf(num, sizeof num, "%.10g", res->f[i]);
+        append(p, cap, &w, " %s=%s", res->name[i], num);
+    }
+    append(p, cap, &w, " config=%s", man->config);
+    if (man->config_hash[0] != '\0') {
+        append(p, cap, &w, " config_hash=%s", man->config_hash);
+    }
+    for (size_t i = 0; i < res->n_obj; ++i) {
+        if (isfinite(res->dyn[i])) {
+            snprintf(num, sizeof num, "%.10g", res->dyn[i]);
+            append(p, cap, &w, " %s=%s", res->dyn_name[i], num);
+        }
+    }
+    if (man->seed[0] != '\0') {
+        append(p, cap, &w, " seed=%s", man->seed);
+    }
+    *pf = out;
+    return PMO_OK;
+}
+
+pmo_status pmopt_pick_from_run(const char *run_dir, const pmopt_pick_expr *ex,
+                               pmopt_params_file *pf, pmopt_pick_result *res, pmo_err *err)
+{
+    char front_path[PMOPT_PICK_PATH_LEN], man_path[PMOPT_PICK_PATH_LEN];
+    int a = snprintf(front_path, sizeof front_path, "%s/front.csv", run_dir);
+    int b = snprintf(man_path, sizeof man_path, "%s/manifest.ini", run_dir);
+    if (a < 0 || b < 0 || (size_t)a >= sizeof front_path || (size_t)b >= sizeof man_path) {
+        return pmo_fail(err, PMO_ERR_ARG, "run directory name of %zu characters (expected < %d)",
+                        strlen(run_dir), PMOPT_PICK_PATH_LEN - 16);
+    }
+    pmopt_pick_manifest *man = malloc(sizeof *man);
+    pmopt_front *fr = calloc(1, sizeof *fr);
+    pmo_status st = PMO_ERR_NOMEM;
+    if (man == NULL || fr == NULL) {
+        pmo_fail(err, st, "pick: out of memory");
+        goto done;
+    }
+    st = pmopt_pick_manifest_read(man_path, man, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    st = pmopt_front_read(front_path, fr, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    pmopt_pick_objectives obj;
+    st = pmopt_pick_find_objectives(fr, front_path, &obj, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    size_t var_col[PM_N_VEC];
+    st = pmopt_pick_find_vars(fr, front_path, var_col, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    size_t index = 0;
+    st = pmopt_pick_select(fr, &obj, ex, &index, err);
+    if (st != PMO_OK) {
+        goto done;
+    }
+    st = pmopt_pick_build(fr, front_path, &obj, var_col, index, man, run_dir, ex, pf, res, err);
+done:
+    if (fr != NULL) {
+        pmopt_front_free(fr);
+    }
+    free(fr);
+    free(man);
+    return st;
+}
