@@ -99,7 +99,7 @@ static const verify_plot verify_plots[] = {
      "plot 'supercap_charge.csv' using 1:3 with lines lw 2 title 'U_{SC}'\n"},
     {"dcdc_step.csv", "fig12_dcdc_bus_voltage",
      "set terminal pngcairo size 1000,600\nset output 'fig12_dcdc_bus_voltage.png'\n"
-     "set datafile separator ','\nset grid\nset xlabel 'time [s]'\nset ylabel 'U_{C2} [V]'\n"
+     "set datafile separator ','\nset grid\nset xlabel 'time [s]'\nset ylabel 'bus voltage -U_{C2} [V]'\n"
      "plot 'dcdc_step.csv' using 1:3 with lines lw 2 title 'output voltage'\n"},
     {"dcdc_step.csv", "fig13_dcdc_source_current",
      "set terminal pngcairo size 1000,600\nset output 'fig13_dcdc_source_current.png'\n"
