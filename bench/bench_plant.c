@@ -4,15 +4,19 @@
  * over 1200 s sampled every 10 ms (120 000 plant_sim_step calls).
  *
  * Profiles:
- *   constant  fc 7 A, battery 2 A, supercap -2 A bus-side (3.5 kW from the
- *             fuel cell, 1 kW from the battery, 1 kW into the supercap),
- *             held for the whole run: CVODE initialises once (the issue's
- *             baseline).
- *   varying   the same mean requests plus a slow 0.05 Hz sine (+-3 A) that
- *             changes every sample, so CVODE re-initialises at every sample,
- *             as in the closed loop.
- * Prints wall time (median of 5 runs), CVODE steps, RHS and Jacobian
- * evaluations, re-inits, and microseconds per sample.
+ *   constant       fc 7 A, battery 2 A, supercap -2 A bus-side (3.5 kW from
+ *                  the fuel cell, 1 kW from the battery, 1 kW into the
+ *                  supercap), held for the whole run: CVODE initialises once
+ *                  (the issue's baseline).
+ *   varying        the same mean requests plus a slow 0.05 Hz sine (+-3 A)
+ *                  that changes every sample, as in the closed loop; default
+ *                  solver settings (changes below reinit_threshold_A = 0.1 A
+ *                  are integrated through under error control).
+ *   varying_reinit the same with reinit_threshold_A = 0: every chain is
+ *                  re-initialised at every sample (REFERENCE.md section 6).
+ * Prints wall time (median of 3 runs), CVODE steps, RHS and Jacobian
+ * evaluations, re-inits, microseconds per sample, and end states (so that
+ * the two varying runs can be compared).
  */
 #include <math.h>
 #include <stdio.h>
@@ -21,7 +25,7 @@
 
 #include "plant.h"
 
-#define BENCH_RUNS 5
+#define BENCH_RUNS 3
 #define BENCH_T_END_S 1200.0
 #define BENCH_DT_S 0.01
 
@@ -65,21 +69,24 @@ static double bench_run(plant_sim *sim, bool varying, plant_counters *c, plant_o
 
 int main(void)
 {
-    plant_params p;
-    plant_params_default(&p);
-    plant_sim *sim = NULL;
-    pmo_err err;
-    if (plant_sim_create(&p, &sim, &err) != PMO_OK) {
-        fprintf(stderr, "bench_plant: %s\n", err.msg);
-        return 1;
-    }
-    const char *names[2] = {"constant", "varying"};
-    for (int v = 0; v < 2; ++v) {
+    const char *names[3] = {"constant", "varying", "varying_reinit"};
+    for (int v = 0; v < 3; ++v) {
+        plant_params p;
+        plant_params_default(&p);
+        if (v == 2) {
+            p.solver.reinit_threshold_A = 0.0;
+        }
+        plant_sim *sim = NULL;
+        pmo_err err;
+        if (plant_sim_create(&p, &sim, &err) != PMO_OK) {
+            fprintf(stderr, "bench_plant: %s\n", err.msg);
+            return 1;
+        }
         double wall[BENCH_RUNS];
         plant_counters c = {0};
         plant_output out;
         for (int r = 0; r < BENCH_RUNS; ++r) {
-            wall[r] = bench_run(sim, v == 1, &c, &out);
+            wall[r] = bench_run(sim, v >= 1, &c, &out);
             if (wall[r] < 0.0) {
                 plant_sim_destroy(sim);
                 return 1;
@@ -89,12 +96,12 @@ int main(void)
         double med_s = wall[BENCH_RUNS / 2];
         double n_samples = BENCH_T_END_S / BENCH_DT_S;
         printf("plant_%s_1200s_10ms wall_s=%.3f steps=%ld rhs_evals=%ld jac_evals=%ld "
-               "lin_setups=%ld reinits=%ld us_per_sample=%.2f soc_bat_end=%.5f soc_sc_end=%.5f "
-               "u_bus_bat_end_V=%.4f\n",
+               "lin_setups=%ld reinits=%ld us_per_sample=%.2f soc_bat_end=%.7f soc_sc_end=%.7f "
+               "e_bat_src_kJ=%.4f e_loss_kJ=%.4f m_h2_g=%.4f\n",
                names[v], med_s, c.steps, c.rhs_evals, c.jac_evals, c.lin_setups, c.reinits,
                1e6 * med_s / n_samples, out.soc_bat, out.soc_sc,
-               out.conv[PLANT_CONV_BAT].u_bus_V);
+               out.conv[PLANT_CONV_BAT].e_src_J / 1e3, out.e_loss_J / 1e3, out.m_h2_kg * 1e3);
+        plant_sim_destroy(sim);
     }
-    plant_sim_destroy(sim);
     return 0;
 }

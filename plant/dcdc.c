@@ -17,6 +17,14 @@
  * 110 V: 0.53 and 0.36), and the PI keeps its role: the integrator removes
  * the resistive droop and holds u_bus = u_ref exactly in steady state.
  * Conditional integration is the anti-windup when D saturates.
+ * Operating range (linearised, all stable): battery 122-135 V at +-34 A bus
+ * side, least damping 0.36; fuel cell 104 V at 9.4 A: 0.35, 165 V at 0.4 A:
+ * 0.47; supercap 252 V at +-60 A: 0.28, 504 V: 0.05 (60 A out) and 0.10
+ * (60 A in) for an 800 Hz L1-C1 mode that a bus-side step hardly excites
+ * (25-50 ms after a 60 A step at 504 V the source current is within 0.02 A
+ * of its new level).  L1 = 0.2 mH would damp that mode better (0.15) but
+ * halves the battery converter's damping (0.16 at 100 Hz) and raises the
+ * step overshoot, so one hardware set serves all three converters.
  *
  * Default values (battery converter; plant_ode.c reuses the hardware for the
  * supercap and fuel-cell converters):
