@@ -24,6 +24,12 @@
  *   e_src_J = e_out_J + e_loss_cond_J + e_loss_sw_J + (stored energy change)
  * holds to the integration tolerance (see dcdc.h for the loss model).
  *
+ * Source limits: at the start of every step each request is limited to the
+ * bus-side current at which the source would deliver (or take) its current
+ * limit i_max_A in its present state (quasi-static, through the converter's
+ * efficiency LUT), as the fast fidelity limits it; conv[].i_out_A reports the
+ * applied value, and a shortfall shows as p_bus_W below the requests.
+ *
  * Sampled use (closed loop, REFERENCE §6): plant_sim_step holds the request
  * constant (zero-order hold) over dt_s, stops CVODE exactly at the sample
  * time, and re-initialises CVODE only when the request changed; the solver's

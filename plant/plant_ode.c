@@ -755,6 +755,50 @@ static int plant_chain_advance(plant_chain *ch, double t0_s, double t1_s, double
     }
 }
 
+/* The request limited by the source's current limit i_max_A (both ways),
+ * sampled at the start of the step like the request itself: the bus-side
+ * current whose quasi-static source power (dcdc.h) is the source's power at
+ * +-i_max_A in its present state.  The same limits as the fast fidelity. */
+static double plant_limited_request_A(const plant_sim *sim, size_t k, double req_A)
+{
+    const plant_params *p = &sim->p;
+    if (p->solver.direct_storage) {
+        return req_A;
+    }
+    const plant_chain *ch = &sim->chain[k];
+    const double *x = N_VGetArrayPointer(ch->y);
+    const dcdc_params *cp = plant_conv_params(p, k);
+    double i_max_A, u_dis_V, u_chg_V;
+    if (k == PLANT_CONV_BAT) {
+        bat_state b = {x[0], x[1], x[2]};
+        i_max_A = p->bat.i_max_A;
+        u_dis_V = bat_voltage_V(&p->bat, &b, i_max_A);
+        u_chg_V = bat_voltage_V(&p->bat, &b, -i_max_A);
+    } else if (k == PLANT_CONV_SC) {
+        sc_state s = {x[0], x[1]};
+        i_max_A = p->sc.i_max_A;
+        u_dis_V = sc_voltage_V(&p->sc, &s, i_max_A);
+        u_chg_V = sc_voltage_V(&p->sc, &s, -i_max_A);
+    } else {
+        fc_output fo;
+        i_max_A = p->fc.i_max_A;
+        fc_eval(&p->fc, i_max_A, &fo);
+        u_dis_V = fo.u_V;
+        u_chg_V = 0.0; /* unidirectional: the clamp to >= 0 is dcdc's */
+    }
+    double p_dis_W = fmax(0.0, u_dis_V * i_max_A);
+    double p_chg_W = fmax(0.0, u_chg_V * i_max_A);
+    double i_hi_A = p_dis_W * dcdc_eta_frac(cp, p_dis_W) / cp->u_ref_V;
+    double i_lo_A = -p_chg_W / (dcdc_eta_frac(cp, p_chg_W) * cp->u_ref_V);
+    if (req_A > i_hi_A) {
+        return i_hi_A;
+    }
+    if (req_A < i_lo_A && k != PLANT_CONV_FC) {
+        return i_lo_A;
+    }
+    return req_A;
+}
+
 pmo_status plant_sim_step(plant_sim *sim, const plant_request *req, double dt_s,
                           plant_output *out, pmo_err *err)
 {
@@ -779,7 +823,7 @@ pmo_status plant_sim_step(plant_sim *sim, const plant_request *req, double dt_s,
     double t1_s = sim->t_s + dt_s;
     for (size_t k = 0; k < PLANT_N_CONV; ++k) {
         plant_chain *ch = &sim->chain[k];
-        double r_A = plant_req_of(req, k);
+        double r_A = plant_limited_request_A(sim, k, plant_req_of(req, k));
         const char *call = "CVode";
         double t_fail_s = sim->t_s;
         int flag = CV_SUCCESS;

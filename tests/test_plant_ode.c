@@ -374,6 +374,30 @@ static void fuel_cell_unidirectional(void **state)
     plant_sim_destroy(sim);
 }
 
+/* Requests beyond what a source can give are limited at its current limit:
+ * the source current settles near i_max_A and the bus receives less. */
+static void source_current_limits(void **state)
+{
+    (void)state;
+    plant_params p;
+    plant_params_default(&p);
+    plant_sim *sim = NULL;
+    assert_int_equal(plant_sim_create(&p, &sim, NULL), PMO_OK);
+    plant_request r = {15.0, 60.0, -90.0};
+    plant_output o;
+    for (size_t k = 0; k < 50; ++k) {
+        assert_int_equal(plant_sim_step(sim, &r, 0.01, &o, NULL), PMO_OK);
+    }
+    assert_true(pmo_near(o.conv[PLANT_CONV_FC].i_src_A, p.fc.i_max_A, 0.02, 0.0));
+    assert_true(pmo_near(o.conv[PLANT_CONV_BAT].i_src_A, p.bat.i_max_A, 0.02, 0.0));
+    assert_true(o.conv[PLANT_CONV_FC].i_out_A < 10.0);
+    assert_true(o.conv[PLANT_CONV_BAT].i_out_A < 40.0);
+    /* 45 kW into the supercap at 356 V is 130 A, within its 400 A: not limited */
+    assert_true(o.conv[PLANT_CONV_SC].i_out_A == -90.0);
+    assert_true(fabs(o.conv[PLANT_CONV_SC].i_src_A) < p.sc.i_max_A);
+    plant_sim_destroy(sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -386,6 +410,7 @@ int main(void)
         cmocka_unit_test(nan_injection_fails_cleanly),
         cmocka_unit_test(bad_params_and_inputs),
         cmocka_unit_test(fuel_cell_unidirectional),
+        cmocka_unit_test(source_current_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
