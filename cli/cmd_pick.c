@@ -47,7 +47,8 @@ static void pick_usage(FILE *out)
             "  Case 3  highest priority on fuel, least on Delta SoC --by weights=1,0\n"
             "          (the row of minimum f1)\n\n"
             "  --out PARAMS.ini   file to write (atomically); default RUN/picked.ini\n\n"
-            "Prints row, by, the objectives (dyn_* when re-simulated) and out on stdout.\n"
+            "Prints row, by, the objectives (shortest exact decimals; dyn_* when the row was\n"
+            "re-simulated with the dynamic fidelity) and out on stdout.\n"
             "Exit status: 0 written, 2 bad input (nothing written).\n");
 }
 
@@ -139,18 +140,21 @@ int pmopt_cmd_pick(int argc, char **argv)
         goto done;
     }
     if (pmopt_params_write(out_path, pf, &err) != PMO_OK) {
-        fprintf(stderr, "pmopt %s: cannot write %s\n", PICK_CMD, err.msg);
+        fprintf(stderr, "pmopt %s: %s\n", PICK_CMD, err.msg);
         rc = PMOPT_EXIT_INPUT;
         goto done;
     }
     printf("row=%zu\n", res->row);
     printf("by=%s\n", ex.text);
+    char num[40];
     for (size_t i = 0; i < res->n_obj; ++i) {
-        printf("%s=%.17g\n", res->name[i], res->f[i]);
+        pmopt_pick_format_double(res->f[i], num, sizeof num);
+        printf("%s=%s\n", res->name[i], num);
     }
     for (size_t i = 0; i < res->n_obj; ++i) {
         if (isfinite(res->dyn[i])) {
-            printf("%s=%.17g\n", res->dyn_name[i], res->dyn[i]);
+            pmopt_pick_format_double(res->dyn[i], num, sizeof num);
+            printf("%s=%s\n", res->dyn_name[i], num);
         }
     }
     printf("out=%s\n", out_path);

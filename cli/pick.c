@@ -30,13 +30,15 @@ static const char *const pick_expected =
 
 /* ---- number formatting ---- */
 
-/* Shortest %.Ng (N = 1..17) that reads back to the same double. */
-static void fmt_shortest(double v, char *buf, size_t n)
+void pmopt_pick_format_double(double v, char *buf, size_t n)
 {
     for (int p = 1; p <= 17; ++p) {
         snprintf(buf, n, "%.*g", p, v);
         double back = strtod(buf, NULL);
-        if (memcmp(&back, &v, sizeof v) == 0) {
+        /* plain notation where %g would use an exponent only for lack of
+         * digits (3300 rather than 3.3e+03) */
+        bool plain = strchr(buf, 'e') == NULL || fabs(v) < 1e-4 || fabs(v) >= 1e16;
+        if (memcmp(&back, &v, sizeof v) == 0 && plain) {
             return;
         }
     }
@@ -98,7 +100,7 @@ static pmo_status parse_weights(const char *text, const char *list, pmopt_pick_e
     size_t w = (size_t)snprintf(ex->text, sizeof ex->text, "weights=");
     for (size_t i = 0; i < n && w < sizeof ex->text; ++i) {
         char num[32];
-        fmt_shortest(ex->weights[i], num, sizeof num);
+        pmopt_pick_format_double(ex->weights[i], num, sizeof num);
         w += (size_t)snprintf(ex->text + w, sizeof ex->text - w, "%s%s", i > 0 ? "," : "", num);
     }
     return PMO_OK;
@@ -132,7 +134,7 @@ pmo_status pmopt_pick_parse(const char *text, pmopt_pick_expr *ex, pmo_err *err)
                             text, text + 8);
         }
         char num[32];
-        fmt_shortest(ex->f2_max, num, sizeof num);
+        pmopt_pick_format_double(ex->f2_max, num, sizeof num);
         snprintf(ex->text, sizeof ex->text, "epsilon=%s", num);
         return PMO_OK;
     }

@@ -174,6 +174,13 @@ pmo_status pmopt_pick_build(const pmopt_front *fr, const char *name,
                             pmopt_pick_result *res, pmo_err *err);
 
 /*
+ * Formats 'v' as the shortest "%.Ng" (N = 1..17) that strtod reads back to
+ * the same double (e.g. 0.02 -> "0.02", 0.1 + 0.2 -> "0.30000000000000004").
+ * 'buf' of 'n' >= 32 bytes.
+ */
+void pmopt_pick_format_double(double v, char *buf, size_t n);
+
+/*
  * Everything but writing: reads RUN/manifest.ini and RUN/front.csv, checks
  * them, selects with 'ex' and builds '*pf' and '*res'.  Nothing is written.
  */
