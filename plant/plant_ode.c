@@ -250,12 +250,17 @@ void plant_params_default(plant_params *p)
     p->dcdc_fc.bidirectional = false;
     p->dcdc_fc.p_rated_W = (double)p->fc.n_fc * p->fc.p_rated_W;
     p->u_bus_ref_V = 500.0;
-    /* Solver reference settings, measured on bench_plant's varying profile
-     * (requests changing every 10 ms sample) against rtol 1e-8 / atol 1e-6
-     * with a re-init at every change: battery energy within 7e-5, soc within
-     * 2e-6, at 8 us per sample instead of 74 us (re-init at every change,
-     * same tolerances) or 680 us (reference).  Currents and voltages to
-     * 10 mA / 10 mV are far below what the checks resolve (1 % of 500 V). */
+    /* Solver reference settings.  Measured on bench_plant's varying profile
+     * (requests changing every 10 ms sample): over its first 60 s against
+     * rtol 1e-8 / atol 1e-6 with a re-init at every change, battery energy
+     * within 7e-5 and soc within 2e-6, at 8 us per sample instead of 74 us
+     * (same tolerances, re-init at every change) or 680 us (the reference);
+     * over 1200 s, 10 us per sample against 82 us with a re-init at every
+     * change, with battery energy and soc within 2e-6 of that run.  On the
+     * NEDC closed loop (pmopt simulate, non-optimal set) the dynamic plant
+     * then agrees with the fast fidelity within 1e-5 in J_FC and dSoC.
+     * Currents and voltages to 10 mA / 10 mV are far below what the checks
+     * resolve (1 % of 500 V). */
     p->solver.rtol = 1e-4;
     p->solver.atol_soc = 1e-8;
     p->solver.atol_u_V = 1e-2;
