@@ -22,8 +22,12 @@
  *   C1 du_c1/dt = (1-D) i_l1 + D i_l2
  *   C2 du_c2/dt = i_l2 + i_out + i_sw
  *   dz/dt       = u_ref - u_bus          (frozen while D saturates the same way)
- *   D = clamp(D_ff + kp (u_ref - u_bus) + ki z, d_min, d_max),
+ *   D = clamp(D_ff + kp (u_ref - u_bus) + ki z + kd i_c2, d_min, d_max),
  *   D_ff = u_ref / (u_ref + u_in)        (ideal Cuk ratio D/(1-D) = u_bus/u_in)
+ *   i_c2 = i_l2 + i_out + i_sw = C2 du_c2/dt = -C2 du_bus/dt
+ * i.e. a PI on the bus voltage with input-voltage feed-forward and a damping
+ * (derivative) term measured as the output capacitor's current; dcdc.c
+ * explains why the bare PI cannot damp the L-C modes.
  * Ideal steady state: u_bus/u_in = D/(1-D), i_l1 = D/(1-D) (i_out + i_sw).
  *
  * Loss accounting (one loss model for both fidelities, nothing counted
