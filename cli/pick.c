@@ -796,14 +796,14 @@ pmo_status pmopt_pick_build(const pmopt_front *fr, const char *name,
     if (man->config_hash[0] != '\0') {
         append(p, cap, &w, " config_hash=%s", man->config_hash);
     }
+    if (man->seed[0] != '\0') {
+        append(p, cap, &w, " seed=%s", man->seed);
+    }
     for (size_t i = 0; i < res->n_obj; ++i) {
         if (isfinite(res->dyn[i])) {
             snprintf(num, sizeof num, "%.10g", res->dyn[i]);
             append(p, cap, &w, " %s=%s", res->dyn_name[i], num);
         }
-    }
-    if (man->seed[0] != '\0') {
-        append(p, cap, &w, " seed=%s", man->seed);
     }
     *pf = out;
     return PMO_OK;

@@ -162,8 +162,10 @@ pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, 
  * Builds the parameter set of data row 'index' of 'fr': the decision
  * variables from columns 'var_col', the fixed settings of 'man', and the
  * provenance "run=RUN row=K by=RULE <f1 name>=V f2_penalty=V [f3...]
- * config=... [config_hash=...] [dyn_...=V] [seed=S]" (objectives with 10
- * significant digits; front.csv holds the exact values).  Fills '*res'.
+ * config=... [config_hash=...] [seed=S] [dyn_<f>=V ...]" (objectives with
+ * 10 significant digits, front.csv holds the exact values; dyn_* only where
+ * the row was re-simulated; params_io cuts the line after 180 characters,
+ * so the identifying items come first).  Fills '*res'.
  * PMO_ERR_PARSE "NAME:LINE: row K: [section] key: ..." if the set fails
  * pm_params_validate ('name' is front.csv's name).
  */

@@ -592,7 +592,7 @@ static void picked_file_is_the_row_bit_for_bit(void **state)
                 pf.params.i_hyst_A == 0.25 && pf.params.soc_hyst == 0.005);
     snprintf(expect, sizeof expect,
              "run=%s/r1 row=30 by=knee f1_j_fc_kJ=3300 f2_penalty=0.02 config=reference "
-             "config_hash=0123abcd dyn_f1_j_fc_kJ=3310.5 dyn_f2_penalty=0.0375 seed=7",
+             "config_hash=0123abcd seed=7 dyn_f1_j_fc_kJ=3310.5 dyn_f2_penalty=0.0375",
              ctx.dir);
     if (strlen(expect) <= 180) {
         assert_string_equal(pf.provenance, expect);
@@ -818,6 +818,79 @@ static void bad_runs_exit_2_and_write_nothing(void **state)
     expect_bad(&r, "pmopt pick: ", "b8/no");
 }
 
+/*
+ * tests/data/pick_run: a 3-objective run (f1_h2_g, f2_penalty,
+ * f3_i_bat_rms_A; rows listed 3,0,5,1,4,2).  Reference values by an
+ * independent Python script (normalise, hyperplane through the extremes by
+ * Cramer's rule, distances):
+ *   row  fn1     fn2     fn3     d below the plane   0.5,0.3,0.2-sum
+ *   0    0       1       0.6154   0                  0.4231
+ *   1    0.75    0.1071  0.7692   0.13522            0.5610
+ *   2    0.625   0.6429  0        0                  0.5054
+ *   3    0.3     0.3571  0.3077   0.34740            0.3187
+ *   4    1       0       1        0                  0.7000
+ *   5    0.45    0.8214  0.1538  -0.05321            0.5022
+ * extremes rows 0, 4, 2; n = (0.73755, 0.83849, 0.26245).  Knee = row 3;
+ * weights=1,0,0 = row 0 (min f1 = 100 g); weights=0.5,0.3,0.2 = row 3;
+ * epsilon=0.12 -> rows 1, 3, 4 qualify, min f1 = row 3 (112 g).  The
+ * expected knee file is tests/data/pick_run_knee.ini (bytes).
+ */
+static void fixture_run_with_three_objectives(void **state)
+{
+    (void)state;
+    static result r;
+    pick(&r, "tests/data/pick_run --by knee --out '%s/k.ini'", ctx.dir);
+    assert_int_equal(r.rc, 0);
+    assert_non_null(strstr(r.out, "row=3\nby=knee\nf1_h2_g=112\nf2_penalty=0.12\n"
+                                  "f3_i_bat_rms_A=16\ndyn_f1_h2_g=113.5\n"));
+    static char got[65536], want[65536];
+    char path[700];
+    snprintf(path, sizeof path, "%s/k.ini", ctx.dir);
+    slurp(path, got, sizeof got);
+    slurp("tests/data/pick_run_knee.ini", want, sizeof want);
+    assert_true(want[0] != '\0');
+    assert_string_equal(got, want);
+    /* the file is the fixture's row 3, bit for bit, with its settings */
+    pmopt_front *fr = calloc(1, sizeof *fr);
+    assert_non_null(fr);
+    pmo_err err;
+    assert_int_equal(pmopt_front_read("tests/data/pick_run/front.csv", fr, &err), PMO_OK);
+    size_t var_col[PM_N_VEC];
+    assert_int_equal(pmopt_pick_find_vars(fr, "f", var_col, &err), PMO_OK);
+    size_t line = 0;
+    for (size_t k = 0; k < fr->n_rows; ++k) {
+        if (pmopt_front_at(fr, k, 0) == 3.0) {
+            line = k;
+        }
+    }
+    double x[PM_N_VEC], want_x[PM_N_VEC];
+    for (size_t i = 0; i < PM_N_VEC; ++i) {
+        want_x[i] = pmopt_front_at(fr, line, var_col[i]);
+    }
+    pmopt_front_free(fr);
+    free(fr);
+    pmopt_params_file pf;
+    read_back(path, &pf);
+    pm_params_to_vector(&pf.params, x);
+    assert_memory_equal(x, want_x, sizeof x);
+    assert_true(pf.params.ts_s == 0.01 && pf.params.i_deadband_A == 0.5 &&
+                pf.params.i_hyst_A == 0.2 && pf.params.soc_hyst == 0.002);
+    /* codegen reads it */
+    assert_int_equal(sh("%s codegen '%s' --out '%s/k.h' >/dev/null", ctx.pmopt, path, ctx.dir),
+                     0);
+    pick(&r, "tests/data/pick_run --by weights=1,0,0 --out '%s/w.ini'", ctx.dir);
+    assert_int_equal(r.rc, 0);
+    assert_non_null(strstr(r.out, "row=0\n"));
+    pick(&r, "tests/data/pick_run --by weights=0.5,0.3,0.2 --out '%s/w.ini'", ctx.dir);
+    assert_non_null(strstr(r.out, "row=3\n"));
+    pick(&r, "tests/data/pick_run --by epsilon=0.12 --out '%s/w.ini'", ctx.dir);
+    assert_non_null(strstr(r.out, "row=3\n"));
+    /* three objectives need three weights; nothing is written */
+    pick(&r, "tests/data/pick_run --by weights=0.8,0.2 --out '%s/w2.ini'", ctx.dir);
+    expect_bad(&r, "pmopt pick: --by 'weights=0.8,0.2': 2 weights for 3 objectives", "w2.ini");
+    assert_false(exists("tests/data/pick_run/picked.ini"));
+}
+
 static void help_names_the_priority_cases(void **state)
 {
     (void)state;
@@ -863,6 +936,7 @@ int main(void)
         cmocka_unit_test(picked_file_is_the_row_bit_for_bit),
         cmocka_unit_test(settings_default_to_the_nonoptimal_set),
         cmocka_unit_test(bad_runs_exit_2_and_write_nothing),
+        cmocka_unit_test(fixture_run_with_three_objectives),
         cmocka_unit_test(help_names_the_priority_cases),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
