@@ -93,8 +93,8 @@ static pmo_status parse_weights(const char *text, const char *list, pmopt_pick_e
     }
     if (!(sum > 0.0) || !isfinite(sum)) {
         return pmo_fail(err, PMO_ERR_ARG,
-                        "--by '%s': the weights sum to %g (expected weights >= 0, not all 0)",
-                        text, sum);
+                        "--by '%s': the weights sum to %g (expected weights >= 0, not all 0)", text,
+                        sum);
     }
     ex->n_weights = n;
     size_t w = (size_t)snprintf(ex->text, sizeof ex->text, "weights=");
@@ -175,8 +175,7 @@ static int row_order_cmp(const void *a, const void *b)
 }
 
 /* The data rows sorted by their 'row' value (checked by find_objectives). */
-static pmo_status sorted_rows(const pmopt_front *fr, size_t row_col, row_order **out,
-                              pmo_err *err)
+static pmo_status sorted_rows(const pmopt_front *fr, size_t row_col, row_order **out, pmo_err *err)
 {
     row_order *o = malloc(fr->n_rows * sizeof *o);
     if (o == NULL) {
@@ -257,16 +256,15 @@ pmo_status pmopt_pick_find_objectives(const pmopt_front *fr, const char *name,
     for (size_t r = 0; r < fr->n_rows; ++r) {
         double v = pmopt_front_at(fr, r, obj->row_col), ip = 0.0;
         if (!(v >= 0.0 && v <= (double)PMOPT_PICK_MAX_ROW) || modf(v, &ip) != 0.0) {
-            return pmo_fail(err, PMO_ERR_PARSE,
-                            "%s:%zu: row %g (expected an integer 0 .. %u)", name, r + 2, v,
-                            PMOPT_PICK_MAX_ROW);
+            return pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: row %g (expected an integer 0 .. %u)",
+                            name, r + 2, v, PMOPT_PICK_MAX_ROW);
         }
         for (size_t i = 0; i < obj->n_obj; ++i) {
             double f = pmopt_front_at(fr, r, obj->col[i]);
             if (!isfinite(f)) {
                 return pmo_fail(err, PMO_ERR_PARSE,
-                                "%s:%zu: %s is %g (expected a finite objective value)", name,
-                                r + 2, fr->names[obj->col[i]], f);
+                                "%s:%zu: %s is %g (expected a finite objective value)", name, r + 2,
+                                fr->names[obj->col[i]], f);
             }
         }
     }
@@ -280,8 +278,8 @@ pmo_status pmopt_pick_find_objectives(const pmopt_front *fr, const char *name,
             size_t a = o[k].index < o[k - 1].index ? o[k].index : o[k - 1].index;
             size_t b = o[k].index < o[k - 1].index ? o[k - 1].index : o[k].index;
             st = pmo_fail(err, PMO_ERR_PARSE,
-                          "%s:%zu: row %zu repeats line %zu (expected distinct row numbers)",
-                          name, b + 2, o[k].row, a + 2);
+                          "%s:%zu: row %zu repeats line %zu (expected distinct row numbers)", name,
+                          b + 2, o[k].row, a + 2);
             break;
         }
     }
@@ -289,8 +287,8 @@ pmo_status pmopt_pick_find_objectives(const pmopt_front *fr, const char *name,
     return st;
 }
 
-pmo_status pmopt_pick_find_vars(const pmopt_front *fr, const char *name,
-                                size_t var_col[PM_N_VEC], pmo_err *err)
+pmo_status pmopt_pick_find_vars(const pmopt_front *fr, const char *name, size_t var_col[PM_N_VEC],
+                                pmo_err *err)
 {
     for (size_t i = 0; i < PM_N_VEC; ++i) {
         const char *field = pm_field(i)->name;
@@ -327,8 +325,8 @@ static void norm_init(const pmopt_front *fr, const pmopt_pick_objectives *obj, p
     }
 }
 
-static double norm_at(const pmopt_front *fr, const pmopt_pick_objectives *obj,
-                      const pick_norm *nm, size_t r, size_t i)
+static double norm_at(const pmopt_front *fr, const pmopt_pick_objectives *obj, const pick_norm *nm,
+                      size_t r, size_t i)
 {
     if (!(nm->span[i] > 0.0)) {
         return 0.0;
@@ -652,26 +650,37 @@ pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, 
 
     cfg_key run_keys[4];
     memset(run_keys, 0, sizeof run_keys);
-    run_keys[0] = (cfg_key){.key = "config", .type = CFG_STRING, .required = true,
+    run_keys[0] = (cfg_key){.key = "config",
+                            .type = CFG_STRING,
+                            .required = true,
                             .offset = offsetof(pmopt_pick_manifest, config),
-                            .capacity = sizeof man->config, .help = "config of the run"};
-    run_keys[1] = (cfg_key){.key = "config_hash", .type = CFG_STRING,
+                            .capacity = sizeof man->config,
+                            .help = "config of the run"};
+    run_keys[1] = (cfg_key){.key = "config_hash",
+                            .type = CFG_STRING,
                             .offset = offsetof(pmopt_pick_manifest, config_hash),
-                            .capacity = sizeof man->config_hash, .help = "hash of the config"};
-    run_keys[2] = (cfg_key){.key = "seed", .type = CFG_STRING,
+                            .capacity = sizeof man->config_hash,
+                            .help = "hash of the config"};
+    run_keys[2] = (cfg_key){.key = "seed",
+                            .type = CFG_STRING,
                             .offset = offsetof(pmopt_pick_manifest, seed),
-                            .capacity = sizeof man->seed, .help = "seed of the run"};
-    run_keys[3] = (cfg_key){.key = "f1", .type = CFG_STRING,
+                            .capacity = sizeof man->seed,
+                            .help = "seed of the run"};
+    run_keys[3] = (cfg_key){.key = "f1",
+                            .type = CFG_STRING,
                             .offset = offsetof(pmopt_pick_manifest, f1),
-                            .capacity = sizeof man->f1, .help = "f1 column name"};
+                            .capacity = sizeof man->f1,
+                            .help = "f1 column name"};
     cfg_key set_keys[PM_N_SETTINGS];
     memset(set_keys, 0, sizeof set_keys);
     for (size_t i = 0; i < PM_N_SETTINGS; ++i) {
         const pm_field_desc *fd = pm_field(PM_N_VEC + i);
         bool ts = strcmp(fd->key, "ts_s") == 0;
-        set_keys[i] = (cfg_key){.key = fd->key, .type = CFG_DOUBLE,
+        set_keys[i] = (cfg_key){.key = fd->key,
+                                .type = CFG_DOUBLE,
                                 .offset = offsetof(pmopt_pick_manifest, settings) + fd->offset,
-                                .min = ts ? 1e-6 : -1e6, .max = ts ? 10.0 : 1e6,
+                                .min = ts ? 1e-6 : -1e6,
+                                .max = ts ? 10.0 : 1e6,
                                 .help = fd->name};
     }
     cfg_binding bind[2] = {
@@ -680,7 +689,9 @@ pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, 
     };
     pmo_status st = cfg_parse_string(text, path, bind, 2, err);
     if (st == PMO_OK) {
-        /* the settings alone, with the non-optimal set's variables */
+        /* each setting's own range, checked with the non-optimal set's
+         * variables; the windows against soc_hyst (PM_ERR_ORDER) depend on
+         * the picked row and are checked when it is built */
         pm_params probe;
         pm_params_nonoptimal(&probe);
         for (size_t i = PM_N_VEC; i < PM_N_FIELDS; ++i) {
@@ -690,7 +701,7 @@ pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, 
         }
         size_t bad_field = 0;
         pm_status ps = pm_params_validate(&probe, &bad_field);
-        if (ps != PM_OK && bad_field >= PM_N_VEC) {
+        if (ps != PM_OK && ps != PM_ERR_ORDER && bad_field >= PM_N_VEC) {
             const char *key = pm_field(bad_field)->key;
             size_t line = cfg_find_line(text, len, "settings", key);
             st = pmo_fail(err, PMO_ERR_PARSE,
@@ -711,7 +722,8 @@ pmo_status pmopt_pick_manifest_read(const char *path, pmopt_pick_manifest *man, 
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))
 #endif
-static void append(char *buf, size_t cap, size_t *w, const char *fmt, ...)
+static void
+append(char *buf, size_t cap, size_t *w, const char *fmt, ...)
 {
     if (*w < cap) {
         va_list ap;
@@ -753,8 +765,7 @@ pmo_status pmopt_pick_build(const pmopt_front *fr, const char *name,
         res->f[i] = pmopt_front_at(fr, index, obj->col[i]);
         res->dyn[i] = NAN;
         if (obj->dyn_col[i] >= 0) {
-            snprintf(res->dyn_name[i], sizeof res->dyn_name[i], "%s",
-                     fr->names[obj->dyn_col[i]]);
+            snprintf(res->dyn_name[i], sizeof res->dyn_name[i], "%s", fr->names[obj->dyn_col[i]]);
             res->dyn[i] = pmopt_front_at(fr, index, (size_t)obj->dyn_col[i]);
         }
     }
@@ -777,8 +788,7 @@ pmo_status pmopt_pick_build(const pmopt_front *fr, const char *name,
                         "sc_opt_low < sc_opt_high <= sc_max, ...)",
                         name, res->line, res->row, fd != NULL ? fd->name : "?",
                         fd != NULL ? section_of(bad) : "?",
-                        bad >= PM_N_VEC ? ", from manifest.ini [settings]" : "",
-                        pm_status_str(ps));
+                        bad >= PM_N_VEC ? ", from manifest.ini [settings]" : "", pm_status_str(ps));
     }
 
     /* provenance: the identifying items first (params_io cuts long lines) */

@@ -84,22 +84,22 @@ typedef struct pmopt_pick_expr {
 
 /* The objective columns of a front. */
 typedef struct pmopt_pick_objectives {
-    size_t n_obj;                    /* M = 2 or 3 */
-    size_t row_col;                  /* column 'row' (always 0) */
-    size_t col[PMOPT_PICK_MAX_OBJ];  /* f1_*, f2_penalty, f3_* */
+    size_t n_obj;                     /* M = 2 or 3 */
+    size_t row_col;                   /* column 'row' (always 0) */
+    size_t col[PMOPT_PICK_MAX_OBJ];   /* f1_*, f2_penalty, f3_* */
     long dyn_col[PMOPT_PICK_MAX_OBJ]; /* dyn_<name of col[i]>, -1 if absent */
 } pmopt_pick_objectives;
 
 /* What was picked (for the caller's report). */
 typedef struct pmopt_pick_result {
-    size_t index;                      /* data row in the front (0-based) */
-    size_t line;                       /* its line in front.csv (index + 2) */
-    size_t row;                        /* its 'row' value */
+    size_t index; /* data row in the front (0-based) */
+    size_t line;  /* its line in front.csv (index + 2) */
+    size_t row;   /* its 'row' value */
     size_t n_obj;
     char name[PMOPT_PICK_MAX_OBJ][PMOPT_FRONT_NAME_LEN]; /* f1_..., f2_penalty, ... */
-    double f[PMOPT_PICK_MAX_OBJ];      /* search (fast fidelity) values */
+    double f[PMOPT_PICK_MAX_OBJ];                        /* search (fast fidelity) values */
     char dyn_name[PMOPT_PICK_MAX_OBJ][PMOPT_FRONT_NAME_LEN];
-    double dyn[PMOPT_PICK_MAX_OBJ];    /* dynamic fidelity values, NaN if absent */
+    double dyn[PMOPT_PICK_MAX_OBJ]; /* dynamic fidelity values, NaN if absent */
 } pmopt_pick_result;
 
 /* The parts of RUN/manifest.ini that pick uses. */
@@ -136,8 +136,8 @@ pmo_status pmopt_pick_find_objectives(const pmopt_front *fr, const char *name,
  * pm_field(i)->name) in 'fr': var_col[i].  PMO_ERR_PARSE "NAME:1: no column
  * 'X' ..." for the first one missing.
  */
-pmo_status pmopt_pick_find_vars(const pmopt_front *fr, const char *name,
-                                size_t var_col[PM_N_VEC], pmo_err *err);
+pmo_status pmopt_pick_find_vars(const pmopt_front *fr, const char *name, size_t var_col[PM_N_VEC],
+                                pmo_err *err);
 
 /*
  * Applies rule 'ex' to the rows of 'fr' (objective columns 'obj', as checked

@@ -219,11 +219,31 @@ static void parse_rejects_bad_expressions(void **state)
 {
     (void)state;
     static const char *const bad[] = {
-        "",           "bogus",        "knee2",         "Knee",           "weights=",
-        "weights=a,b", "weights=1",   "weights=1,",    "weights=,1",     "weights=1,2,3,4",
-        "weights=-1,2", "weights=0,0", "weights=nan,1", "weights=inf,1", "weights=1;2",
-        "epsilon=",   "epsilon=x",    "epsilon=nan",   "epsilon=1e999",  "index=",
-        "index=-1",   "index=1.5",    "index=x",       "index=1 ",       "index=99999999999999999999",
+        "",
+        "bogus",
+        "knee2",
+        "Knee",
+        "weights=",
+        "weights=a,b",
+        "weights=1",
+        "weights=1,",
+        "weights=,1",
+        "weights=1,2,3,4",
+        "weights=-1,2",
+        "weights=0,0",
+        "weights=nan,1",
+        "weights=inf,1",
+        "weights=1;2",
+        "epsilon=",
+        "epsilon=x",
+        "epsilon=nan",
+        "epsilon=1e999",
+        "index=",
+        "index=-1",
+        "index=1.5",
+        "index=x",
+        "index=1 ",
+        "index=99999999999999999999",
         "index=1000000001",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
@@ -297,8 +317,7 @@ static void knee_falls_back_to_the_utopia_point(void **state)
                                 "knee"),
                      3);
     /* constant f2: degenerate, nearest utopia = the smallest f1 */
-    assert_int_equal(select_row("row,f1_h2_g,f2_penalty\n0,3,0.1\n1,1,0.1\n2,2,0.1\n", "knee"),
-                     1);
+    assert_int_equal(select_row("row,f1_h2_g,f2_penalty\n0,3,0.1\n1,1,0.1\n2,2,0.1\n", "knee"), 1);
 }
 
 static void knee_with_three_objectives(void **state)
@@ -417,9 +436,9 @@ typedef struct run_row {
 } run_row;
 
 typedef struct run_opts {
-    const char *omit;   /* header column to leave out */
-    size_t bad_row;     /* this row gets b_min > b_max (SIZE_MAX: none) */
-    bool short_line;    /* the second data row loses its last field */
+    const char *omit; /* header column to leave out */
+    size_t bad_row;   /* this row gets b_min > b_max (SIZE_MAX: none) */
+    bool short_line;  /* the second data row loses its last field */
 } run_opts;
 
 /* Variables of row k: the non-optimal set, each moved k + 1 + i % 3 ulps
@@ -481,30 +500,29 @@ static void write_front(const char *path, const run_row *rows, size_t n, const r
     assert_int_equal(fclose(fp), 0);
 }
 
-static const char *const manifest_full =
-    "[run]\n"
-    "config = reference\n"
-    "config_hash = 0123abcd\n"
-    "seed = 7\n"
-    "threads = 2\n"
-    "pmopt_version = 0.1.0\n"
-    "evaluations = 10000\n"
-    "failures = 0\n"
-    "wall_s = 31.5\n"
-    "f1 = f1_j_fc_kJ\n"
-    "a_key_of_the_future = 42\n"
-    "hv_ref = 1.5, 2\n"
-    "  continued\n"
-    "\n"
-    "[settings]\n"
-    "ts_s = 0.02\n"
-    "i_deadband_A = 0.75\n"
-    "i_hyst_A = 0.25\n"
-    "soc_hyst = 0.005\n"
-    "\n"
-    "[config_copy]\n"
-    "whatever = [x] ; 1\n"
-    "no equals sign here\n";
+static const char *const manifest_full = "[run]\n"
+                                         "config = reference\n"
+                                         "config_hash = 0123abcd\n"
+                                         "seed = 7\n"
+                                         "threads = 2\n"
+                                         "pmopt_version = 0.1.0\n"
+                                         "evaluations = 10000\n"
+                                         "failures = 0\n"
+                                         "wall_s = 31.5\n"
+                                         "f1 = f1_j_fc_kJ\n"
+                                         "a_key_of_the_future = 42\n"
+                                         "hv_ref = 1.5, 2\n"
+                                         "  continued\n"
+                                         "\n"
+                                         "[settings]\n"
+                                         "ts_s = 0.02\n"
+                                         "i_deadband_A = 0.75\n"
+                                         "i_hyst_A = 0.25\n"
+                                         "soc_hyst = 0.005\n"
+                                         "\n"
+                                         "[config_copy]\n"
+                                         "whatever = [x] ; 1\n"
+                                         "no equals sign here\n";
 
 /* The run of the round-trip tests: 5 rows (file order != row order); the
  * hand front's objectives, so knee = 30, weights=0.8,0.2 = 20, min f1 = 10. */
@@ -513,8 +531,8 @@ static run_row run_rows[5];
 static void make_run(const char *name, const char *manifest, const run_opts *o)
 {
     static const double f[5][4] = {
-        {3600, 0.01, NAN, NAN},         {3000, 0.1, 3012.5, 0.125}, {3100, 0.05, NAN, NAN},
-        {4000, 0, 4011.25, 0.0625},     {3300, 0.02, 3310.5, 0.0375},
+        {3600, 0.01, NAN, NAN},     {3000, 0.1, 3012.5, 0.125},   {3100, 0.05, NAN, NAN},
+        {4000, 0, 4011.25, 0.0625}, {3300, 0.02, 3310.5, 0.0375},
     };
     static const size_t rows[5] = {40, 10, 20, 50, 30};
     for (size_t r = 0; r < 5; ++r) {
@@ -659,8 +677,7 @@ static void settings_default_to_the_nonoptimal_set(void **state)
     assert_memory_equal(x, run_row_of(40)->x, sizeof x);
     char expect[1024];
     snprintf(expect, sizeof expect,
-             "run=%s/r2 row=40 by=index=40 f1_j_fc_kJ=3600 f2_penalty=0.01 config=small",
-             ctx.dir);
+             "run=%s/r2 row=40 by=index=40 f1_j_fc_kJ=3600 f2_penalty=0.01 config=small", ctx.dir);
     if (strlen(expect) <= 180) {
         assert_string_equal(pf.provenance, expect);
     }
@@ -730,6 +747,12 @@ static void bad_runs_exit_2_and_write_nothing(void **state)
         pick(&r, "'%s/b3' --by knee", ctx.dir);
         expect_bad(&r, bad_man[i].head, "b3/picked.ini");
     }
+
+    /* soc_hyst too wide for the row's windows: a property of the row */
+    make_run("b3", "[run]\nconfig = x\n[settings]\nsoc_hyst = 0.2\n", &ok);
+    pick(&r, "'%s/b3' --by index=40", ctx.dir);
+    expect_bad(&r, "@/b3/front.csv:2: row 40: soc_hyst (settings, from manifest.ini",
+               "b3/picked.ini");
 
     run_opts o = ok;
     o.short_line = true; /* wrong column count on line 3 */
@@ -876,8 +899,7 @@ static void fixture_run_with_three_objectives(void **state)
     assert_true(pf.params.ts_s == 0.01 && pf.params.i_deadband_A == 0.5 &&
                 pf.params.i_hyst_A == 0.2 && pf.params.soc_hyst == 0.002);
     /* codegen reads it */
-    assert_int_equal(sh("%s codegen '%s' --out '%s/k.h' >/dev/null", ctx.pmopt, path, ctx.dir),
-                     0);
+    assert_int_equal(sh("%s codegen '%s' --out '%s/k.h' >/dev/null", ctx.pmopt, path, ctx.dir), 0);
     pick(&r, "tests/data/pick_run --by weights=1,0,0 --out '%s/w.ini'", ctx.dir);
     assert_int_equal(r.rc, 0);
     assert_non_null(strstr(r.out, "row=0\n"));
