@@ -7,6 +7,9 @@
  * points is an M x M linear solve by Gaussian elimination with partial
  * pivoting.  Objective values are in the front's own units (f1 in kJ or g,
  * f2_penalty dimensionless); distances are in normalised units.
+ * manifest.ini is read with cfg after blanking (line count kept, so that
+ * cfg's FILE:LINE stays right) the sections and [run] keys pick does not
+ * use: the campaign may record more without breaking pick.
  */
 #include "pick.h"
 
