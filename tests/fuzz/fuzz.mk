@@ -12,6 +12,8 @@
 #   cycle   plant/cycle.h     cycle_parse_csv
 #   params  cli/params_io.h   pmopt_params_read + write/read round trip
 #   front   cli/front_io.h    pmopt_front_parse
+#   pick    cli/pick.h        --by parser + selection rules on a fuzzed front
+#   manifest cli/pick.h       pmopt_pick_manifest_read (RUN/manifest.ini)
 #
 # Each target is built with clang -fsanitize=fuzzer,address,undefined -g -O1.
 # The library sources are compiled with the same sanitizers (fuzzer-no-link)
@@ -27,7 +29,7 @@ FUZZ_S       ?= 600
 FUZZ_SMOKE_S ?= 5
 FUZZ_MAX_LEN ?= 16384
 FUZZ_DIR     ?= $(BUILD)/fuzz
-FUZZ_NAMES   := cfg config cycle params front
+FUZZ_NAMES   := cfg config cycle params front pick manifest
 FUZZ_DEB     := clang libclang-rt-14-dev
 FUZZ_STAMP   := build/.fuzz-deps-ok
 
@@ -39,7 +41,7 @@ FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined \
 FUZZ_WARN    := $(filter-out -Werror,$(WARN))
 FUZZ_CFLAGS  := -g -O1 $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(FUZZ_WARN) $(INCS) -MMD -MP
 FUZZ_LIB_SRC := $(wildcard common/*.c plant/*.c controller/*.c) \
-                cli/config.c cli/params_io.c cli/front_io.c
+                cli/config.c cli/params_io.c cli/front_io.c cli/pick.c
 FUZZ_LIB_OBJ := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_LIB_SRC))
 FUZZ_LIB     := $(FUZZ_DIR)/libpmopt_fuzz.a
 FUZZ_BINS    := $(patsubst %,$(FUZZ_DIR)/fuzz_%,$(FUZZ_NAMES))
