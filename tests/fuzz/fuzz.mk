@@ -3,6 +3,7 @@
 # Makefile's INCS, WARN, SUNLIBS and BUILD).
 #
 #   make fuzz FUZZ_S=600   build every target, run each for FUZZ_S seconds
+#                          (FUZZ_PAR=2: two targets at a time)
 #   make fuzz-smoke        the same, a few seconds per target (make test)
 #   make fuzz-deps         install clang + libclang-rt-14-dev when missing
 #
@@ -21,14 +22,16 @@
 # it needs.  A run works on a copy of the seed corpus,
 # $(FUZZ_DIR)/corpus-<name> (new seeds are added, what the fuzzer found is
 # kept between runs); the repository is never written.  A crash leaves
-# $(FUZZ_DIR)/crash-<name>-* and fails the make; add such an input to
+# $(FUZZ_DIR)/crash-<name>-* and fails the make (xargs exits non-zero when
+# a run does); add such an input to
 # tests/fuzz/corpus/<name>/ as a regression once it is fixed.
 
 FUZZ_CC      ?= clang
 FUZZ_S       ?= 600
 FUZZ_SMOKE_S ?= 5
 FUZZ_MAX_LEN ?= 16384
-FUZZ_DIR     ?= $(BUILD)/fuzz
+FUZZ_DIR     ?= build/fuzz
+FUZZ_PAR     ?= 1
 FUZZ_NAMES   := cfg config cycle params front pick manifest
 FUZZ_DEB     := clang libclang-rt-14-dev
 FUZZ_STAMP   := build/.fuzz-deps-ok
@@ -82,11 +85,9 @@ fuzz-build: $(FUZZ_BINS)
 # tests/fuzz/run.sh refreshes the working corpus from the seeds, fuzzes,
 # logs to $(FUZZ_DIR)/fuzz_NAME.log and prints the executions (or the crash).
 fuzz: $(FUZZ_BINS)
-	@for n in $(FUZZ_NAMES); do \
-	  $(FUZZ_ENV) sh tests/fuzz/run.sh $$n $(FUZZ_S) $(FUZZ_DIR) $(FUZZ_OPTS) || exit 1; \
-	done
+	@printf '%s\n' $(FUZZ_NAMES) | $(FUZZ_ENV) xargs -P $(FUZZ_PAR) -I NAME \
+	  sh tests/fuzz/run.sh NAME $(FUZZ_S) $(FUZZ_DIR) $(FUZZ_OPTS)
 
 fuzz-smoke: $(FUZZ_BINS)
-	@for n in $(FUZZ_NAMES); do \
-	  $(FUZZ_ENV) sh tests/fuzz/run.sh $$n $(FUZZ_SMOKE_S) $(FUZZ_DIR) $(FUZZ_OPTS) || exit 1; \
-	done
+	@printf '%s\n' $(FUZZ_NAMES) | $(FUZZ_ENV) xargs -P $(FUZZ_PAR) -I NAME \
+	  sh tests/fuzz/run.sh NAME $(FUZZ_SMOKE_S) $(FUZZ_DIR) $(FUZZ_OPTS)

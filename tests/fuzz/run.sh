@@ -3,7 +3,8 @@
 # Runs $FUZZ_DIR/fuzz_NAME for SECONDS on the working corpus
 # $FUZZ_DIR/corpus-NAME (first refreshed from tests/fuzz/corpus/NAME; the
 # repository is only read).  Prints one line with the executions, or the
-# crash report and exit status 1.  Called by tests/fuzz/fuzz.mk.
+# crash report and exit status 1.  tests/fuzz/NAME.dict, when present, is
+# passed as the libFuzzer dictionary.  Called by tests/fuzz/fuzz.mk.
 set -u
 name=$1
 secs=$2
@@ -17,7 +18,9 @@ for f in tests/fuzz/corpus/"$name"/*; do
     b=$(basename "$f")
     [ -e "$corpus/$b" ] || cp "$f" "$corpus/$b"
 done
-if "$dir/fuzz_$name" "$@" -max_total_time="$secs" -artifact_prefix="$dir/crash-$name-" \
+dict=
+[ -f tests/fuzz/"$name".dict ] && dict=-dict=tests/fuzz/"$name".dict
+if "$dir/fuzz_$name" "$@" $dict -max_total_time="$secs" -artifact_prefix="$dir/crash-$name-" \
        "$corpus" >"$log" 2>&1; then
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
     cov=$(grep -E '^#[0-9]+' "$log" | tail -n 1 | sed -n 's/.*cov: \([0-9]*\).*/\1/p')
