@@ -202,7 +202,7 @@ static bool run_case(const bad_case *c, bool defect)
     }
     if (defect && ok_rc && ok_out && ok_line && ok_needle && ok_files) {
         printf(ok_prefix ? "DEFECT FIXED (clear the 'defect' flag): pmopt %s\n"
-                         : "KNOWN DEFECT (reported; message lacks FILE:LINE): pmopt %s\n",
+                         : "KNOWN DEFECT (reported; FILE:LINE missing or wrong): pmopt %s\n",
                args);
         S->n_defects += ok_prefix ? 0 : 1;
         return true;
@@ -380,6 +380,50 @@ static void broken_run_directories(void **state)
     RUN_CASES(cases);
 }
 
+/* ---- campaigns (optimize) and model checks (verify) ----
+ * Every optimize case starts with a tiny budget (G) so that an input the
+ * program wrongly accepts ends in seconds, and fails the case, instead of
+ * running the config's full campaign; the case's own options come after
+ * G and win. */
+
+#define G "--pop 4 --generations 1 --threads 1 --quiet "
+
+static void broken_campaign_inputs(void **state)
+{
+    (void)state;
+    static const bad_case cases[] = {
+        {"optimize tests/data/bad_cfg_bounds_inverted.ini " G "--out @/run",
+         "tests/data/bad_cfg_bounds_inverted.ini", 22, "expected LO < HI"},
+        {"optimize tests/data/bad_cfg_bounds_three.ini " G "--out @/run",
+         "tests/data/bad_cfg_bounds_three.ini", 22, "more than 2 items"},
+        {"optimize tests/data/bad_cfg_bounds_unknown.ini " G "--out @/run",
+         "tests/data/bad_cfg_bounds_unknown.ini", 22, "unknown key 'drive_normal.i_fcin_mA'"},
+        {"optimize tests/data/bad_cfg_f3.ini " G "--out @/run", "tests/data/bad_cfg_f3.ini", 21,
+         "f3 = co2_g"},
+        {"optimize tests/data/bad_cfg_nul.ini " G "--out @/run", "tests/data/bad_cfg_nul.ini", 3,
+         "NUL byte"},
+        {"optimize tests/data/cfg_small.ini " G "--out @/run --cycle "
+         "tests/data/bad_cycle_first_time.csv",
+         "tests/data/bad_cycle_first_time.csv", 3, "first time 1"},
+        {"optimize tests/data/cfg_small.ini " G "--out @/new --resume", "@/new/manifest.ini", 0,
+         "cannot open"},
+        {"optimize tests/data/cfg_small.ini " G "--out tests/data/bad_run_base", NULL, 0,
+         "holds a run already"},
+        {"optimize tests/data/cfg_small.ini " G "--out @/run --pop 5", NULL, 0, "--pop"},
+        {"optimize tests/data/cfg_small.ini " G "--out @/run --generations=-1", NULL, 0,
+         "--generations"},
+        {"optimize tests/data/cfg_small.ini " G "--out @/run --threads abc", NULL, 0,
+         "--threads"},
+        {"optimize tests/data/cfg_small.ini " G, NULL, 0, "--out"},
+        {"verify tests/data/bad_cfg_neg_capacity.ini --out @/v",
+         "tests/data/bad_cfg_neg_capacity.ini", 22, "capacity_Ah = -13.7 out of range"},
+        {"verify tests/data/cfg_small.ini --cycle tests/data/bad_cycle_inf.csv --out @/v",
+         "tests/data/bad_cycle_inf.csv", 3, "not finite"},
+        {"verify tests/data/cfg_small.ini --out", NULL, 0, "--out"},
+    };
+    RUN_CASES(cases);
+}
+
 /* ---- command lines ---- */
 
 static void broken_command_lines(void **state)
@@ -425,6 +469,10 @@ static void known_defects(void **state)
         {"simulate tests/data/cfg_small.ini --params tests/data/bad_params_ts_mismatch.ini "
          "--out @/sim",
          "tests/data/bad_params_ts_mismatch.ini", 146, "differs from the config"},
+        /* cli/cmd_optimize.c (manifest_read_check) reports a config_hash
+         * mismatch at line 1; the key is on line 5 of the manifest */
+        {"optimize tests/data/cfg_small.ini " G "--out tests/data/bad_run_base --resume",
+         "tests/data/bad_run_base/manifest.ini", 5, "differs from"},
     };
     g_suite.n_failed = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
@@ -474,6 +522,7 @@ int main(void)
         cmocka_unit_test(broken_cycles),
         cmocka_unit_test(broken_parameter_files),
         cmocka_unit_test(broken_run_directories),
+        cmocka_unit_test(broken_campaign_inputs),
         cmocka_unit_test(broken_command_lines),
         cmocka_unit_test(known_defects),
         cmocka_unit_test(summary),
