@@ -82,7 +82,7 @@ $(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
 test: all cross
 	@pass=0; fail=0; failed=""; for t in $(TESTS); do \
 	  echo "== $$t"; \
-	  if PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) $$t; then pass=$$((pass+1)); \
+	  if PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) PMOPT_CFLAGS="$(CFLAGS)" $$t; then pass=$$((pass+1)); \
 	  else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
 	done; \
 	[ -z "$$failed" ] || echo "failed test programs:$$failed"; \

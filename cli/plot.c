@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "pmo_io.h"
@@ -63,13 +64,23 @@ bool pmopt_gnuplot(const char *dir, const char *name, const char *script, FILE *
         }
         char script_name[300];
         snprintf(script_name, sizeof script_name, "%s.gp", name);
+        /* gnuplot's own warnings (e.g. an empty axis range) go to NAME.log
+         * next to the script, not into the command's output */
+        char log_name[310];
+        snprintf(log_name, sizeof log_name, "%s.log", name);
+        int fd = open(log_name, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+            dup2(fd, STDERR_FILENO);
+            close(fd);
+        }
         execlp("gnuplot", "gnuplot", script_name, (char *)NULL);
         _exit(127);
     }
     int status = 0;
     if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         if (log != NULL) {
-            fprintf(log, "plot %s: gnuplot failed on %s\n", name, path);
+            fprintf(log, "plot %s: gnuplot failed on %s (see %s/%s.log)\n", name, path, dir,
+                    name);
         }
         return false;
     }

@@ -41,6 +41,17 @@ void sim_workspace_free(sim_workspace *ws)
     }
 }
 
+/* fmin/fmax without the libm call (the inputs here are never NaN). */
+static inline double min2(double a, double b)
+{
+    return b < a ? b : a;
+}
+
+static inline double max2(double a, double b)
+{
+    return b > a ? b : a;
+}
+
 static double now_ms(void)
 {
     struct timespec ts;
@@ -167,7 +178,7 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
     double i_bat_sq_As2 = 0.0;
     for (size_t k = 0; k < load->n; ++k) {
         double t_s = (double)k * load->ts_s;
-        double dt_s = fmin(load->ts_s, load->duration_s - t_s);
+        double dt_s = min2(load->ts_s, load->duration_s - t_s);
         pm_inputs in = {load->i_board_A[k], soc_bat, soc_sc};
         pm_outputs out;
         if (pm_step(&pst, pp, &in, &out) != PM_OK) {
@@ -193,17 +204,17 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
         if (p_load_W > 0.0 && o.p_bus_W < p_load_W) {
             res->e_unmet_J += (p_load_W - o.p_bus_W) * dt_s;
         }
-        res->soc_bat_min = fmin(res->soc_bat_min, soc_bat);
-        res->soc_bat_max = fmax(res->soc_bat_max, soc_bat);
-        res->soc_sc_min = fmin(res->soc_sc_min, soc_sc);
-        res->soc_sc_max = fmax(res->soc_sc_max, soc_sc);
-        bus_dev_max = fmax(bus_dev_max, o.bus_dev_frac);
-        res->i_bat_max_A = fmax(res->i_bat_max_A, fabs(o.i_bat_src_A));
+        res->soc_bat_min = min2(res->soc_bat_min, soc_bat);
+        res->soc_bat_max = max2(res->soc_bat_max, soc_bat);
+        res->soc_sc_min = min2(res->soc_sc_min, soc_sc);
+        res->soc_sc_max = max2(res->soc_sc_max, soc_sc);
+        bus_dev_max = max2(bus_dev_max, o.bus_dev_frac);
+        res->i_bat_max_A = max2(res->i_bat_max_A, fabs(o.i_bat_src_A));
         i_bat_sq_As2 += o.i_bat_src_A * o.i_bat_src_A * dt_s;
-        res->di_fc_max_Aps = fmax(res->di_fc_max_Aps, fabs(o.i_fc_src_A - i_fc_prev_A) / dt_s);
+        res->di_fc_max_Aps = max2(res->di_fc_max_Aps, fabs(o.i_fc_src_A - i_fc_prev_A) / dt_s);
         i_fc_prev_A = o.i_fc_src_A;
-        res->i_fc_min_A = fmin(res->i_fc_min_A, o.i_fc_src_A);
-        res->i_fc_max_A = fmax(res->i_fc_max_A, o.i_fc_src_A);
+        res->i_fc_min_A = min2(res->i_fc_min_A, o.i_fc_src_A);
+        res->i_fc_max_A = max2(res->i_fc_max_A, o.i_fc_src_A);
         if (o.i_fc_src_A >= i_fc_limit_A) {
             res->fc_time_at_max_s += dt_s;
         }

@@ -62,7 +62,16 @@ static size_t lut_segment(const double *xs, size_t n, double v)
     return lo;
 }
 
-double lut1d_eval(const lut1d *lut, double x, bool *saturated)
+/* Interpolation inside segment i (x[i] <= x <= x[i+1]). */
+static double lut_interp(const lut1d *lut, size_t i, double x)
+{
+    double w = (x - lut->x[i]) / (lut->x[i + 1] - lut->x[i]);
+    return lut->y[i] + w * (lut->y[i + 1] - lut->y[i]);
+}
+
+/* The full lookup; '*seg' (may be NULL) receives the segment used when 'x'
+ * is strictly inside the table. */
+static double lut_eval_search(const lut1d *lut, double x, bool *saturated, size_t *seg)
 {
     size_t n = lut->n;
     bool sat = false;
@@ -75,13 +84,29 @@ double lut1d_eval(const lut1d *lut, double x, bool *saturated)
         y = lut->y[n - 1];
     } else {
         size_t i = lut_segment(lut->x, n, x);
-        double w = (x - lut->x[i]) / (lut->x[i + 1] - lut->x[i]);
-        y = lut->y[i] + w * (lut->y[i + 1] - lut->y[i]);
+        if (seg != NULL) {
+            *seg = i;
+        }
+        y = lut_interp(lut, i, x);
     }
     if (saturated != NULL) {
         *saturated = sat;
     }
     return y;
+}
+
+double lut1d_eval(const lut1d *lut, double x, bool *saturated)
+{
+    return lut_eval_search(lut, x, saturated, NULL);
+}
+
+double lut1d_eval_hint(const lut1d *lut, double x, size_t *seg)
+{
+    size_t i = *seg;
+    if (i + 1 < lut->n && lut->x[i] < x && x < lut->x[i + 1]) {
+        return lut_interp(lut, i, x);
+    }
+    return lut_eval_search(lut, x, NULL, seg);
 }
 
 bool lut1d_is_increasing(const lut1d *lut)

@@ -361,7 +361,7 @@ size_t nsga2_front(const nsga2_run *run, size_t *idx)
 static pmo_status report(nsga2_run *r, double dt_s, size_t n_evals, pmo_err *err)
 {
     if (r->set.checkpoint_path != NULL) {
-        pmo_status st = nsga2_ckpt_write(r, err);
+        pmo_status st = nsga2_ckpt_write(r, r->set.checkpoint_path, err);
         if (st != PMO_OK) {
             return st;
         }

@@ -139,6 +139,13 @@ pmo_status nsga2_init(nsga2_run *run, const double *x_init, size_t n_init, pmo_e
  * format version, other problem signature or population size). */
 pmo_status nsga2_resume(nsga2_run *run, const char *path, pmo_err *err);
 
+/* Writes the checkpoint of the current state to 'path' (temporary file, then
+ * rename), the same content as settings.checkpoint_path gets after every
+ * generation.  For callers that must write their own per-generation files
+ * before the checkpoint (call it from the progress callback, with
+ * settings.checkpoint_path NULL).  PMO_ERR_ARG before init, PMO_ERR_IO. */
+pmo_status nsga2_checkpoint_save(const nsga2_run *run, const char *path, pmo_err *err);
+
 /* Runs one generation (mating, variation, evaluation, survival), then the
  * checkpoint and the progress callback.  Requires init or resume. */
 pmo_status nsga2_step(nsga2_run *run, pmo_err *err);

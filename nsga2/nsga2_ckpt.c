@@ -59,7 +59,7 @@ static void put(text_buf *b, const char *fmt, ...)
     b->len += (size_t)n;
 }
 
-pmo_status nsga2_ckpt_write(const nsga2_run *run, pmo_err *err)
+pmo_status nsga2_ckpt_write(const nsga2_run *run, const char *path, pmo_err *err)
 {
     const size_t N = run->set.pop_size;
     const size_t per_ind = 3 + run->n_var + run->n_obj;
@@ -67,7 +67,7 @@ pmo_status nsga2_ckpt_write(const nsga2_run *run, pmo_err *err)
     b.p = malloc(b.cap);
     if (b.p == NULL) {
         return pmo_fail(err, PMO_ERR_NOMEM, "%s: no memory for the checkpoint",
-                        run->set.checkpoint_path);
+                        path);
     }
     put(&b, "%s %d\n", CKPT_MAGIC, NSGA2_CKPT_VERSION);
     put(&b, "problem %s\n", run->name[0] != '\0' ? run->name : "-");
@@ -94,10 +94,10 @@ pmo_status nsga2_ckpt_write(const nsga2_run *run, pmo_err *err)
     if (b.overflow) {
         free(b.p);
         return pmo_fail(err, PMO_ERR_NOMEM, "%s: checkpoint buffer too small",
-                        run->set.checkpoint_path);
+                        path);
     }
     pmo_atomic_file af;
-    pmo_status st = pmo_atomic_open(&af, run->set.checkpoint_path, err);
+    pmo_status st = pmo_atomic_open(&af, path, err);
     if (st != PMO_OK) {
         free(b.p);
         return st;
@@ -105,7 +105,7 @@ pmo_status nsga2_ckpt_write(const nsga2_run *run, pmo_err *err)
     if (fwrite(b.p, 1, b.len, af.fp) != b.len) {
         pmo_atomic_abort(&af);
         free(b.p);
-        return pmo_fail(err, PMO_ERR_IO, "%s: write failed", run->set.checkpoint_path);
+        return pmo_fail(err, PMO_ERR_IO, "%s: write failed", path);
     }
     free(b.p);
     return pmo_atomic_commit(&af, err);
@@ -421,4 +421,12 @@ done:
     free(rks);
     free(text);
     return st;
+}
+
+pmo_status nsga2_checkpoint_save(const nsga2_run *run, const char *path, pmo_err *err)
+{
+    if (run == NULL || path == NULL || !run->initialised) {
+        return pmo_fail(err, PMO_ERR_ARG, "nsga2_checkpoint_save: no initialised run or no path");
+    }
+    return nsga2_ckpt_write(run, path, err);
 }

@@ -69,6 +69,6 @@ struct nsga2_run {
 uint64_t nsga2_problem_hash(const nsga2_run *run);
 
 /* Writes the checkpoint atomically to run->set.checkpoint_path. */
-pmo_status nsga2_ckpt_write(const nsga2_run *run, pmo_err *err);
+pmo_status nsga2_ckpt_write(const nsga2_run *run, const char *path, pmo_err *err);
 
 #endif /* NSGA2_INTERNAL_H */

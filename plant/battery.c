@@ -231,6 +231,11 @@ double bat_ocv_V(const bat_params *p, double soc)
     return lut1d_eval(&p->ocv_V_of_soc, soc, NULL);
 }
 
+double bat_ocv_hint_V(const bat_params *p, double soc, size_t *seg)
+{
+    return lut1d_eval_hint(&p->ocv_V_of_soc, soc, seg);
+}
+
 double bat_voltage_V(const bat_params *p, const bat_state *s, double i_A)
 {
     return bat_ocv_V(p, s->soc) + s->u_ts_V + s->u_tl_V - p->r_s_Ohm * i_A;

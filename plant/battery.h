@@ -65,6 +65,8 @@ void bat_deriv(const bat_params *p, const bat_state *s, double i_A, bat_state *d
 double bat_voltage_V(const bat_params *p, const bat_state *s, double i_A);
 /* Open-circuit voltage g(soc). */
 double bat_ocv_V(const bat_params *p, double soc);
+/* The same with a caller-kept LUT segment hint (lut1d_eval_hint). */
+double bat_ocv_hint_V(const bat_params *p, double soc, size_t *seg);
 /* Exact solution of eq 6 over dt_s at constant i_A (the linear RC networks
  * integrate in closed form): the fast fidelity's step. */
 void bat_step_exact(const bat_params *p, bat_state *s, double i_A, double dt_s);

@@ -130,6 +130,10 @@ double dcdc_loss_W(const dcdc_params *p, double p_out_W);
  * converter; the dynamic model reaches the same value in steady state. */
 double dcdc_input_power_W(const dcdc_params *p, double p_out_W);
 
+/* dcdc_input_power_W (same result) with a LUT segment hint that the caller
+ * keeps between calls (lut1d_eval_hint): the fast fidelity's hot path. */
+double dcdc_input_power_hint_W(const dcdc_params *p, double p_out_W, size_t *seg);
+
 /* Energy stored in L1, L2, C1, C2. */
 double dcdc_stored_energy_J(const dcdc_params *p, const dcdc_state *s);
 

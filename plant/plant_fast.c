@@ -57,6 +57,13 @@ pmo_status plant_fast_reset(plant_fast *pf, const plant_params *params, double s
     pf->soc_sc = sc_soc(&params->sc, &pf->sc);
     pf->e_sc_cap_J = sc_energy_J(&params->sc, &pf->sc);
     pf->fc_req_A = NAN;
+    pf->sc_r1_Ohm = sc_bank_r1_Ohm(&params->sc);
+    pf->sc_rp_Ohm = sc_bank_rp_Ohm(&params->sc);
+    pf->sc_r2_Ohm = sc_bank_r2_Ohm(&params->sc);
+    pf->sc_r3_Ohm = sc_bank_r3_Ohm(&params->sc);
+    pf->sc_cp_F = sc_bank_cp_F(&params->sc);
+    pf->sc_c_F = sc_bank_c_F(&params->sc);
+    pf->sc_u_max_V = sc_bank_u_max_V(&params->sc);
     return PMO_OK;
 }
 
@@ -64,11 +71,11 @@ pmo_status plant_fast_reset(plant_fast *pf, const plant_params *params, double s
  * bus-side request, limited by the source's maximum power, its current limit
  * and its state of charge.  Returns the source current; the bus-side power
  * actually exchanged goes to '*p_out_W' and the source power to '*p_src_W'. */
-static double storage_current_A(const dcdc_params *dc, double e_V, double r_Ohm, double i_max_A,
-                                bool empty, bool full, double p_out_req_W, double *p_out_W,
-                                double *p_src_W)
+static double storage_current_A(const dcdc_params *dc, size_t *seg, double e_V, double r_Ohm,
+                                double i_max_A, bool empty, bool full, double p_out_req_W,
+                                double *p_out_W, double *p_src_W)
 {
-    double p_src_req_W = dcdc_input_power_W(dc, p_out_req_W);
+    double p_src_req_W = dcdc_input_power_hint_W(dc, p_out_req_W, seg);
     double short_W = 0.0;
     double i_A = source_current_A(e_V, r_Ohm, p_src_req_W, &short_W);
     if (i_A > i_max_A) {
@@ -95,7 +102,8 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     /* Fuel cell: unidirectional converter, quasi-static stack. */
     if (!(req->i_fc_A == pf->fc_req_A)) {
         double p_fc_out_req_W = (req->i_fc_A > 0.0 ? req->i_fc_A : 0.0) * u_bus_V;
-        double p_fc_src_req_W = dcdc_input_power_W(&pp->dcdc_fc, p_fc_out_req_W);
+        double p_fc_src_req_W =
+            dcdc_input_power_hint_W(&pp->dcdc_fc, p_fc_out_req_W, &pf->seg_eta_fc);
         fc_eval(&pp->fc, fc_current_for_power_with(&pp->fc, &pf->fc_curve, p_fc_src_req_W),
                 &pf->fc_op);
         double p_out_W =
@@ -103,7 +111,7 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
         pf->fc_out_W = p_out_W > p_fc_out_req_W ? p_fc_out_req_W : p_out_W;
         pf->fc_req_A = req->i_fc_A;
     }
-    const fc_output fco = pf->fc_op;
+    const fc_output *fco = &pf->fc_op;
     const double p_fc_out_W = pf->fc_out_W;
 
     /* Exact-step factors: the precomputed ones unless this sample is shorter. */
@@ -125,7 +133,7 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     double e_bat_V = ocv0_V + b0.u_ts_V + b0.u_tl_V;
     double p_bat_out_W = 0.0;
     double p_bat_src_W = 0.0;
-    double i_bat_A = storage_current_A(&pp->dcdc_bat, e_bat_V, bp->r_s_Ohm, bp->i_max_A,
+    double i_bat_A = storage_current_A(&pp->dcdc_bat, &pf->seg_eta_bat, e_bat_V, bp->r_s_Ohm, bp->i_max_A,
                                        b0.soc <= 0.0, b0.soc >= 1.0, req->i_bat_A * u_bus_V,
                                        &p_bat_out_W, &p_bat_src_W);
 
@@ -133,39 +141,41 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     const sc_params *sp = &pp->sc;
     sc_state s0 = pf->sc;
     double e_sc_V = s0.u_p_V + s0.u_2_V;
-    double r1_Ohm = sc_bank_r1_Ohm(sp);
+    double r1_Ohm = pf->sc_r1_Ohm;
     double p_sc_out_W = 0.0;
     double p_sc_src_W = 0.0;
-    double i_sc_A = storage_current_A(&pp->dcdc_sc, e_sc_V, r1_Ohm, sp->i_max_A,
+    double i_sc_A = storage_current_A(&pp->dcdc_sc, &pf->seg_eta_sc, e_sc_V, r1_Ohm, sp->i_max_A,
                                       pf->soc_sc <= 0.0, pf->soc_sc >= 1.0,
                                       req->i_sc_A * u_bus_V, &p_sc_out_W, &p_sc_src_W);
-    bool sc_closed = sc_protection_closed(sp, &s0);
+    bool sc_closed = e_sc_V > pf->sc_u_max_V; /* sc_protection_closed */
 
     /* Advance the linear networks exactly. */
     bat_step_with(bp, bstp, &pf->bat, i_bat_A);
     sc_step_with(sp, sstp, &pf->sc, i_sc_A);
 
     if (!isfinite(pf->bat.soc) || !isfinite(pf->bat.u_ts_V) || !isfinite(pf->bat.u_tl_V) ||
-        !isfinite(pf->sc.u_p_V) || !isfinite(pf->sc.u_2_V) || !isfinite(fco.p_W)) {
+        !isfinite(pf->sc.u_p_V) || !isfinite(pf->sc.u_2_V) || !isfinite(fco->p_W)) {
         return pmo_fail(err, PMO_ERR_NONFINITE, "plant_fast_step: non-finite state at t_s=%g",
                         pf->t_s);
     }
-    double ocv1_V = bat_ocv_V(bp, pf->bat.soc);
-    double e_sc_cap1_J = sc_energy_J(sp, &pf->sc);
+    double ocv1_V = bat_ocv_hint_V(bp, pf->bat.soc, &pf->seg_ocv);
+    /* sc_energy_J and sc_soc with the bank values kept above */
+    double e_sc_cap1_J = 0.5 * pf->sc_c_F * pf->sc.u_2_V * pf->sc.u_2_V +
+                         0.5 * pf->sc_cp_F * pf->sc.u_p_V * pf->sc.u_p_V;
 
     /* Losses in closed form: RC voltages are exponentials under constant current. */
     double loss_bat_J =
         bp->r_s_Ohm * i_bat_A * i_bat_A * dt_s +
         rc_branch_square_integral(&bstp->ts, b0.u_ts_V, -i_bat_A * bp->r_ts_Ohm) / bp->r_ts_Ohm +
         rc_branch_square_integral(&bstp->tl, b0.u_tl_V, -i_bat_A * bp->r_tl_Ohm) / bp->r_tl_Ohm;
-    double rp_Ohm = sc_bank_rp_Ohm(sp);
-    double r2_Ohm = sc_bank_r2_Ohm(sp);
+    double rp_Ohm = pf->sc_rp_Ohm;
+    double r2_Ohm = pf->sc_r2_Ohm;
     double loss_sc_J;
     if (sc_closed) {
         /* Rare (above the rated voltage): the R_3 bleed and the RC losses
          * are counted at the start state of the sample. */
         double u_cap_V = s0.u_p_V + s0.u_2_V;
-        loss_sc_J = (r1_Ohm * i_sc_A * i_sc_A + u_cap_V * u_cap_V / sc_bank_r3_Ohm(sp) +
+        loss_sc_J = (r1_Ohm * i_sc_A * i_sc_A + u_cap_V * u_cap_V / pf->sc_r3_Ohm +
                      s0.u_p_V * s0.u_p_V / rp_Ohm + s0.u_2_V * s0.u_2_V / r2_Ohm) * dt_s;
     } else {
         loss_sc_J = r1_Ohm * i_sc_A * i_sc_A * dt_s +
@@ -174,16 +184,16 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     }
 
     /* Energy bookkeeping. */
-    double p_fc_src_W = fco.p_W;
+    double p_fc_src_W = fco->p_W;
     pf->e_fc_J += p_fc_src_W * dt_s;
-    pf->m_h2_kg += fco.mdot_h2_kgps * dt_s;
+    pf->m_h2_kg += fco->mdot_h2_kgps * dt_s;
     pf->e_bat_J += p_bat_src_W * dt_s;
     pf->e_sc_J += p_sc_src_W * dt_s;
     pf->e_bat_store_J += 0.5 * (ocv0_V + ocv1_V) * i_bat_A * dt_s;
     pf->e_sc_store_J += pf->e_sc_cap_J - e_sc_cap1_J;
     pf->ocv_bat_V = ocv1_V;
     pf->e_sc_cap_J = e_sc_cap1_J;
-    pf->soc_sc = sc_soc(sp, &pf->sc);
+    pf->soc_sc = pf->sc.u_2_V * fabs(pf->sc.u_2_V) / (pf->sc_u_max_V * pf->sc_u_max_V);
     pf->e_loss_dcdc_J += ((p_fc_src_W - p_fc_out_W) + (p_bat_src_W - p_bat_out_W) +
                           (p_sc_src_W - p_sc_out_W)) * dt_s;
     pf->e_loss_bat_J += loss_bat_J;
@@ -197,10 +207,10 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     pf->t_s += dt_s;
 
     if (out != NULL) {
-        out->i_fc_src_A = fco.i_A;
-        out->u_fc_V = fco.u_V;
-        out->p_fc_W = fco.p_W;
-        out->mdot_h2_kgps = fco.mdot_h2_kgps;
+        out->i_fc_src_A = fco->i_A;
+        out->u_fc_V = fco->u_V;
+        out->p_fc_W = fco->p_W;
+        out->mdot_h2_kgps = fco->mdot_h2_kgps;
         out->i_bat_src_A = i_bat_A;
         out->u_bat_V = e_bat_V - bp->r_s_Ohm * i_bat_A;
         out->i_sc_src_A = i_sc_A;

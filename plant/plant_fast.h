@@ -33,6 +33,8 @@ typedef struct plant_fast {
     fc_pieces fc_curve;     /* the fuel cell's V-I pieces for the power inversion */
     sc_stepper sc_step;
     double ocv_bat_V;       /* g(bat.soc), kept with the state */
+    /* supercap bank values (sc_bank_*), computed once */
+    double sc_r1_Ohm, sc_rp_Ohm, sc_r2_Ohm, sc_r3_Ohm, sc_cp_F, sc_c_F, sc_u_max_V;
     double soc_sc;          /* sc_soc(sc) */
     double e_sc_cap_J;      /* sc_energy_J(sc) */
     /* The fuel-cell branch is a pure function of its request, which is held
@@ -40,6 +42,8 @@ typedef struct plant_fast {
     double fc_req_A;        /* last fuel-cell request (NaN: none yet) */
     double fc_out_W;        /* its bus-side power delivered */
     fc_output fc_op;        /* its operating point */
+    /* LUT segment hints of the tables read every sample (lut1d_eval_hint) */
+    size_t seg_ocv, seg_eta_bat, seg_eta_sc, seg_eta_fc;
     double t_s;
     double e_fc_J;          /* fuel-cell electric energy at its terminals (eq 50) */
     double m_h2_kg;         /* hydrogen mass (eq 49) */

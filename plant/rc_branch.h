@@ -30,7 +30,14 @@ static inline double rc_branch_step(const rc_branch *b, double u0_V, double u_in
 }
 
 /* Integral of u(t)^2 over the step [V^2 s]: divided by R it is the energy
- * dissipated in the branch's resistor. */
-double rc_branch_square_integral(const rc_branch *b, double u0_V, double u_inf_V);
+ * dissipated in the branch's resistor.
+ *   int_0^dt u^2 = u_inf^2 dt + 2 u_inf d tau (1 - e^(-dt/tau))
+ *                  + d^2 tau/2 (1 - e^(-2dt/tau)),      d = u0 - u_inf. */
+static inline double rc_branch_square_integral(const rc_branch *b, double u0_V, double u_inf_V)
+{
+    double d = u0_V - u_inf_V;
+    return u_inf_V * u_inf_V * b->dt_s - 2.0 * u_inf_V * d * b->tau_s * b->em1 -
+           d * d * 0.5 * b->tau_s * b->em1_2;
+}
 
 #endif /* PLANT_RC_BRANCH_H */
