@@ -120,8 +120,25 @@ cross: deps
 	if [ -n "$$bad" ]; then echo "cross: controller/ references forbidden symbols:" $$bad; exit 1; fi; \
 	echo "cross: no allocator, stdio or exit symbol referenced ($(words $(CROSS_FORBIDDEN)) names checked)"
 
+# The main job: a campaign on the paper's reference set-up (about two minutes
+# on two cores), its knee picked and generated as a C header, with the knee's
+# closed loop simulated for the plots.  RUN_DIR is started afresh each time.
+RUN_DIR ?= $(BUILD)/run
 run: all
-	$(PMOPT) verify --out $(BUILD)/verify
+	@rm -rf $(RUN_DIR)
+	$(PMOPT) optimize configs/reference.ini --out $(RUN_DIR)
+	$(PMOPT) pick $(RUN_DIR) --by knee --out $(RUN_DIR)/picked_knee.ini
+	$(PMOPT) codegen $(RUN_DIR)/picked_knee.ini --out $(RUN_DIR)/pm_params_knee.h --symbol pm_knee
+	$(PMOPT) simulate configs/reference.ini --params $(RUN_DIR)/picked_knee.ini --out $(RUN_DIR)/knee_closed_loop > $(RUN_DIR)/knee_closed_loop.txt
+	@echo
+	@echo "== make run: done"
+	@echo "front (CSV):          $(RUN_DIR)/front.csv"
+	@echo "plots:                $(RUN_DIR)/front.png $(RUN_DIR)/convergence.png $(RUN_DIR)/knee_closed_loop/closed_loop.png"
+	@echo "report:               $(RUN_DIR)/report.md"
+	@echo "picked parameters:    $(RUN_DIR)/picked_knee.ini"
+	@echo "generated C header:   $(RUN_DIR)/pm_params_knee.h"
+	@echo "knee closed loop:     $(RUN_DIR)/knee_closed_loop.txt"
+	@grep -E '^(j_fc_kJ|dsoc_bat|dsoc_sc|penalty|unmet_kJ)=' $(RUN_DIR)/knee_closed_loop.txt
 
 asan:
 	$(MAKE) test BUILD=build/asan CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'

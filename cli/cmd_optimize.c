@@ -19,6 +19,7 @@
 #include <math.h>
 #include <omp.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -577,16 +578,16 @@ static void plot_run(const char *dir, const campaign *c)
              "set terminal pngcairo size 900,650\nset output 'front.png'\n"
              "set datafile separator ','\nset datafile columnheaders\nset grid\n"
              "set title 'Pareto front (fast fidelity; dynamic re-simulation where done)'\n"
-             "set xlabel '%s'\nset ylabel 'f2: alpha|dSoC_b| + beta|dSoC_sc|'\n"
+             "set xlabel '%s'\nset ylabel 'f2: {/Symbol a}|dSoC_{b}| + {/Symbol b}|dSoC_{sc}|'\n"
              "plot 'front.csv' using '%s':'f2_penalty' with points pt 7 title 'search', "
              "'' using 'dyn_%s':'dyn_f2_penalty' with points pt 6 ps 2 title 'dynamic'\n",
-             c->f1_is_h2 ? "f1: hydrogen [g]" : "f1: J_FC [kJ]", campaign_obj_name(c, 0),
+             c->f1_is_h2 ? "f1: hydrogen [g]" : "f1: J_{FC} [kJ]", campaign_obj_name(c, 0),
              campaign_obj_name(c, 0));
     pmopt_gnuplot(dir, "front", script, stderr);
     snprintf(script, sizeof script,
              "set terminal pngcairo size 900,900\nset output 'convergence.png'\n"
              "set datafile separator ','\nset datafile columnheaders\nset grid\n"
-             "set multiplot layout 3,1\nset ylabel 'best %s'\n"
+             "set multiplot layout 3,1\nset ylabel 'best %s' noenhanced\n"
              "plot 'convergence.csv' using 'generation':'best_%s' with linespoints notitle\n"
              "set ylabel 'best f2_penalty'\n"
              "plot 'convergence.csv' using 'generation':'best_f2_penalty' with linespoints "
@@ -596,6 +597,74 @@ static void plot_run(const char *dir, const campaign *c)
              "unset multiplot\n",
              campaign_obj_name(c, 0), campaign_obj_name(c, 0));
     pmopt_gnuplot(dir, "convergence", script, stderr);
+}
+
+/* ---- report.md ---- */
+
+static pmo_status report_write(const char *dir, const run_info *ri, const front_row *rows,
+                               size_t n_rows, const size_t *which, size_t n_which,
+                               size_t knee, const conv_log *log, pmo_err *err)
+{
+    char path[1200];
+    run_path(path, sizeof path, dir, "report.md");
+    pmo_atomic_file f;
+    pmo_status st = pmo_atomic_open(&f, path, err);
+    if (st != PMO_OK) {
+        return st;
+    }
+    const campaign *c = ri->c;
+    const char *f1n = campaign_obj_name(c, 0);
+    fprintf(f.fp, "# Optimization run `%s`\n\n", dir);
+    fprintf(f.fp,
+            "- config: `%s` (hash %016" PRIx64 "), copied as `config.ini`\n"
+            "- pmopt %s, seed %" PRIu64 ", population %zu, %zu of %zu generations (%s)\n"
+            "- %zu evaluations, %zu failed simulations, %zu threads, %.1f s\n"
+            "- %zu decision variables searched, %zu fixed; objectives `%s`, `f2_penalty`%s\n"
+            "- hypervolume reference point: %.6g, %.6g\n\n",
+            ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
+            ri->generation, ri->generations, ri->status, ri->evaluations, ri->failures,
+            ri->threads, ri->wall_s, c->vars.n_free, (size_t)PM_N_VEC - c->vars.n_free, f1n,
+            c->n_obj > 2 ? ", `f3_i_bat_rms_A`" : "", c->hv_ref[0], c->hv_ref[1]);
+    fprintf(f.fp, "## Front (%zu feasible non-dominated rows, `front.csv`)\n\n", n_rows);
+    if (n_rows > 0) {
+        fprintf(f.fp, "| row | role | %s | f2_penalty | dyn %s | dyn f2_penalty |\n"
+                      "|---|---|---|---|---|---|\n",
+                f1n, f1n);
+        for (size_t j = 0; j < n_which; ++j) {
+            const front_row *r = &rows[which[j]];
+            const char *role = which[j] == knee ? "knee" : (which[j] == 0 ? "least f1" : "least f2");
+            fprintf(f.fp, "| %zu | %s | %.6g | %.6g | %.6g | %.6g |\n", which[j], role, r->f[0],
+                    r->f[1], r->dyn[0], r->dyn[1]);
+        }
+    }
+    fprintf(f.fp, "\n![front](front.png)\n\n![convergence](convergence.png)\n\n## Findings\n\n");
+    if (n_rows == 0) {
+        fprintf(f.fp, "No feasible solution was found: widen the bounds or raise the budget.\n");
+    } else {
+        double f1_lo = rows[0].f[0], f1_hi = rows[n_rows - 1].f[0];
+        double f2_lo = rows[0].f[1], f2_hi = rows[0].f[1];
+        for (size_t r = 0; r < n_rows; ++r) {
+            f2_lo = fmin(f2_lo, rows[r].f[1]);
+            f2_hi = fmax(f2_hi, rows[r].f[1]);
+        }
+        double dev = 0.0;
+        for (size_t j = 0; j < n_which; ++j) {
+            const front_row *r = &rows[which[j]];
+            if (isfinite(r->dyn[0])) {
+                dev = fmax(dev, fabs(r->dyn[0] - r->f[0]) / fabs(r->f[0]));
+            }
+        }
+        double hv0 = log->n > 0 ? log->rows[0].hv : NAN;
+        double hv1 = log->n > 0 ? log->rows[log->n - 1].hv : NAN;
+        fprintf(f.fp,
+                "The front trades %s from %.6g to %.6g against a penalty from %.4g to %.4g: "
+                "less fuel-cell energy is paid for with larger SoC deviations, as in the paper's "
+                "fig 22. The hypervolume grew from %.6g (generation 0) to %.6g. Re-simulated "
+                "with the dynamic fidelity, the chosen rows' %s differ from the search model by "
+                "at most %.3g %%.\n",
+                f1n, f1_lo, f1_hi, f2_lo, f2_hi, hv0, hv1, f1n, 100.0 * dev);
+    }
+    return pmo_atomic_commit(&f, err);
 }
 
 /* ---- the command ---- */
@@ -864,6 +933,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
     }
     size_t which[PMOPT_PICK_MAX_OBJ + 1];
     size_t n_which = 0;
+    size_t knee_idx = SIZE_MAX;
     size_t *all = NULL;
     if (n_rows > 0 && !interrupted) {
         front_to_table(rows, n_rows, &c, table, table_values);
@@ -874,6 +944,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
             pmopt_pick_parse("knee", &knee, &err) == PMO_OK &&
             pmopt_pick_select(table, &obj, &knee, &knee_row, &err) == PMO_OK) {
             which[n_which++] = knee_row;
+            knee_idx = knee_row;
         }
         /* the extremes: rows are sorted by f1, so row 0 has the least f1 */
         size_t best_f2 = 0;
@@ -925,6 +996,9 @@ int pmopt_cmd_optimize(int argc, char **argv)
         goto done;
     }
     plot_run(out_dir, &c);
+    if (report_write(out_dir, &ri, rows, n_rows, which, n_which, knee_idx, &log, &err) != PMO_OK) {
+        fprintf(stderr, "pmopt optimize: %s\n", err.msg);
+    }
     const conv_row *last = log.n > 0 ? &log.rows[log.n - 1] : NULL;
     printf("run=%s\nstatus=%s\ngeneration=%zu\nevaluations=%zu\nfailures=%zu\nfront_size=%zu\n",
            out_dir, ri.status, ri.generation, ri.evaluations, ri.failures, n_rows);
@@ -934,7 +1008,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
         printf("best_%s=%.6f\nbest_f2_penalty=%.6g\n", campaign_obj_name(&c, 0), rows[0].f[0],
                rows[n_rows - 1].f[1]);
     }
-    printf("front=%s\nmanifest=%s\n", front_path, manifest_path);
+    printf("front=%s\nmanifest=%s\nreport=%s/report.md\n", front_path, manifest_path, out_dir);
     if (interrupted) {
         fprintf(stderr, "pmopt optimize: stopped at generation %zu of %zu; continue with "
                         "'pmopt optimize %s --out %s --resume'\n",
