@@ -589,7 +589,7 @@ static void plot_run(const char *dir, const campaign *c)
              "set datafile separator ','\nset datafile columnheaders\nset grid\n"
              "set multiplot layout 3,1\nset ylabel 'best %s' noenhanced\n"
              "plot 'convergence.csv' using 'generation':'best_%s' with linespoints notitle\n"
-             "set ylabel 'best f2_penalty'\n"
+             "set ylabel 'best f2_penalty' noenhanced\n"
              "plot 'convergence.csv' using 'generation':'best_f2_penalty' with linespoints "
              "notitle\n"
              "set ylabel 'hypervolume'\nset xlabel 'generation'\n"
