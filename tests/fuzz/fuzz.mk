@@ -6,6 +6,8 @@
 #                          (FUZZ_PAR=2: two targets at a time)
 #   make fuzz-smoke        the same, a few seconds per target (make test)
 #   make fuzz-deps         install clang + libclang-rt-14-dev when missing
+#   make memcheck          a short campaign, pick, codegen, simulate and bad
+#                          inputs under valgrind memcheck (tests/fuzz/memcheck.sh)
 #
 # Targets (tests/fuzz/fuzz_<name>.c, seeds in tests/fuzz/corpus/<name>/):
 #   cfg     common/cfg.h      cfg_parse_string, a table with every key type
@@ -33,7 +35,7 @@ FUZZ_MAX_LEN ?= 16384
 FUZZ_DIR     ?= build/fuzz
 FUZZ_PAR     ?= 1
 FUZZ_NAMES   := cfg config cycle params front pick manifest
-FUZZ_DEB     := clang libclang-rt-14-dev
+FUZZ_DEB     := clang libclang-rt-14-dev valgrind
 FUZZ_STAMP   := build/.fuzz-deps-ok
 
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined \
@@ -52,7 +54,7 @@ FUZZ_OPTS    := -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=1024 -print_f
 FUZZ_ENV     := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: fuzz fuzz-smoke fuzz-build fuzz-deps
+.PHONY: fuzz fuzz-smoke fuzz-build fuzz-deps memcheck
 
 fuzz-deps: $(FUZZ_STAMP)
 $(FUZZ_STAMP):
@@ -91,3 +93,7 @@ fuzz: $(FUZZ_BINS)
 fuzz-smoke: $(FUZZ_BINS)
 	@printf '%s\n' $(FUZZ_NAMES) | $(FUZZ_ENV) xargs -P $(FUZZ_PAR) -I NAME \
 	  sh tests/fuzz/run.sh NAME $(FUZZ_SMOKE_S) $(FUZZ_DIR) $(FUZZ_OPTS)
+
+# valgrind and ASan exclude each other: this runs the normal build.
+memcheck: $(PMOPT) | $(FUZZ_STAMP)
+	@sh tests/fuzz/memcheck.sh $(PMOPT) $(FUZZ_DIR)/memcheck
