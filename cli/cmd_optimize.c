@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "campaign.h"
+#include "optimize_run.h"
 #include "cfg.h"
 #include "cli_util.h"
 #include "cmds.h"
@@ -251,6 +252,7 @@ static pmo_status conv_load(const char *path, size_t g, conv_log *log, const cam
 
 typedef struct run_info {
     const pmopt_config *cfg;
+    const char *overrides;
     size_t pop, generations, threads, evaluations, failures, generation;
     uint64_t seed;
     double wall_s;
@@ -271,11 +273,11 @@ static pmo_status manifest_write(const char *path, const run_info *ri, pmo_err *
             "config_hash = %016" PRIx64 "\npmopt_version = %s\nseed = %" PRIu64 "\npop = %zu\n"
             "generations = %zu\ngeneration = %zu\nthreads = %zu\nevaluations = %zu\n"
             "failures = %zu\nwall_s = %.3f\nstatus = %s\nf1 = %s\nn_obj = %zu\n"
-            "n_free_vars = %zu\nhv_ref = %.17g, %.17g",
+            "n_free_vars = %zu\noverrides = %s\nhv_ref = %.17g, %.17g",
             ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
             ri->generations, ri->generation, ri->threads, ri->evaluations, ri->failures,
             ri->wall_s, ri->status, campaign_obj_name(c, 0), c->n_obj, c->vars.n_free,
-            c->hv_ref[0], c->hv_ref[1]);
+            ri->overrides[0] != '\0' ? ri->overrides : "none", c->hv_ref[0], c->hv_ref[1]);
     if (c->n_obj > 2) {
         fprintf(f.fp, ", %.17g", c->hv_ref[2]);
     }
@@ -288,6 +290,7 @@ static pmo_status manifest_write(const char *path, const run_info *ri, pmo_err *
 /* Reads the [run] keys that a resume must match. */
 typedef struct manifest_check {
     char config_hash[64];
+    char overrides[256];
     size_t seed, pop, generations;
 } manifest_check;
 
@@ -311,6 +314,8 @@ static pmo_status manifest_read_check(const char *path, manifest_check *mc, pmo_
         if (strcmp(key, "config_hash") == 0) {
             snprintf(mc->config_hash, sizeof mc->config_hash, "%.63s", val);
             have_hash = true;
+        } else if (strcmp(key, "overrides") == 0) {
+            snprintf(mc->overrides, sizeof mc->overrides, "%.255s", val);
         } else if (strcmp(key, "seed") == 0) {
             mc->seed = (size_t)strtoull(val, NULL, 10);
         } else if (strcmp(key, "pop") == 0) {
@@ -669,56 +674,15 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
 
 /* ---- the command ---- */
 
-int pmopt_cmd_optimize(int argc, char **argv)
+int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary *sum)
 {
-    if (pmopt_cli_wants_help(argc, argv)) {
-        optimize_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *config_path = NULL, *out_dir = NULL, *cycle_path = NULL;
-    const char *pop_s = NULL, *gen_s = NULL, *seed_s = NULL, *threads_s = NULL;
-    bool resume = false, verify_front = false, quiet = false;
-    for (int i = 1; i < argc; ++i) {
-        const char *v = NULL;
-        if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
-            out_dir = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--cycle", &v)) {
-            cycle_path = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--pop", &v)) {
-            pop_s = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--generations", &v)) {
-            gen_s = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--seed", &v)) {
-            seed_s = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--threads", &v)) {
-            threads_s = v;
-        } else if (strcmp(argv[i], "--resume") == 0) {
-            resume = true;
-            continue;
-        } else if (strcmp(argv[i], "--verify-front") == 0) {
-            verify_front = true;
-            continue;
-        } else if (strcmp(argv[i], "--quiet") == 0) {
-            quiet = true;
-            continue;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error("optimize", "unknown option '%s'", argv[i]);
-        } else if (config_path == NULL) {
-            config_path = argv[i];
-            continue;
-        } else {
-            return pmopt_cli_usage_error("optimize", "unexpected argument '%s'", argv[i]);
-        }
-        if (v == NULL) {
-            return pmopt_cli_usage_error("optimize", "%s needs a value", argv[i]);
-        }
-    }
-    if (config_path == NULL) {
-        return pmopt_cli_usage_error("optimize", "missing CONFIG");
-    }
-    if (out_dir == NULL) {
-        return pmopt_cli_usage_error("optimize", "missing --out RUN");
-    }
+    const char *config_path = rq->config_path, *out_dir = rq->out_dir;
+    const char *cycle_path = rq->cycle_path;
+    const char *pop_s = rq->pop_s, *gen_s = rq->gen_s, *seed_s = rq->seed_s;
+    const char *threads_s = rq->threads_s;
+    const bool resume = rq->resume, verify_front = rq->verify_front, quiet = rq->quiet;
+    memset(sum, 0, sizeof *sum);
+    sum->knee_row = SIZE_MAX;
     pmo_err err;
     pmo_err_clear(&err);
     pmopt_config *cfg = malloc(sizeof *cfg);
@@ -727,6 +691,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
         return PMOPT_EXIT_FAIL;
     }
     int rc = PMOPT_EXIT_INPUT;
+    const char *overrides = rq->overrides != NULL ? rq->overrides : "";
     campaign c;
     memset(&c, 0, sizeof c);
     nsga2_run *run = NULL;
@@ -737,7 +702,9 @@ int pmopt_cmd_optimize(int argc, char **argv)
     cycle cyc = {0};
     bool have_cycle = false, have_campaign = false;
 
-    if (pmopt_config_load(config_path, cfg, &err) != PMO_OK) {
+    if (rq->config != NULL) {
+        *cfg = *rq->config;
+    } else if (pmopt_config_load(config_path, cfg, &err) != PMO_OK) {
         pmopt_cli_input_error(&err);
         goto done;
     }
@@ -782,6 +749,13 @@ int pmopt_cmd_optimize(int argc, char **argv)
                     "%s:1: config_hash %s differs from %s's %s (expected the config the run was "
                     "started with, e.g. %s/config.ini)\n",
                     manifest_path, mc.config_hash, config_path, hash, out_dir);
+            goto done;
+        }
+        const char *ov = overrides[0] != '\0' ? overrides : "none";
+        if (mc.overrides[0] != '\0' && strcmp(ov, mc.overrides) != 0) {
+            fprintf(stderr, "%s:1: overrides %s differ from this run's %s (expected the same "
+                            "campaign)\n",
+                    manifest_path, mc.overrides, ov);
             goto done;
         }
         if (!file_exists(ckpt_path)) {
@@ -846,7 +820,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
     pc.quiet = quiet;
     pc.tty = isatty(STDERR_FILENO) != 0;
     pc.t0_s = now_s();
-    run_info ri = {cfg, o->pop, o->generations, n_threads, 0, 0, 0, (uint64_t)o->seed, 0.0,
+    run_info ri = {cfg, overrides, o->pop, o->generations, n_threads, 0, 0, 0, (uint64_t)o->seed, 0.0,
                    "running", &c};
 
     struct sigaction sa;
@@ -1009,6 +983,14 @@ int pmopt_cmd_optimize(int argc, char **argv)
                rows[n_rows - 1].f[1]);
     }
     printf("front=%s\nmanifest=%s\nreport=%s/report.md\n", front_path, manifest_path, out_dir);
+    sum->complete = !interrupted;
+    sum->generation = ri.generation;
+    sum->evaluations = ri.evaluations;
+    sum->failures = ri.failures;
+    sum->front_size = n_rows;
+    sum->hv = last != NULL ? last->hv : NAN;
+    sum->wall_s = ri.wall_s;
+    sum->knee_row = knee_idx;
     if (interrupted) {
         fprintf(stderr, "pmopt optimize: stopped at generation %zu of %zu; continue with "
                         "'pmopt optimize %s --out %s --resume'\n",
@@ -1031,4 +1013,70 @@ done:
     }
     free(cfg);
     return rc;
+}
+
+int pmopt_cmd_optimize(int argc, char **argv)
+{
+    if (pmopt_cli_wants_help(argc, argv)) {
+        optimize_usage(stdout);
+        return PMOPT_EXIT_OK;
+    }
+    const char *config_path = NULL, *out_dir = NULL, *cycle_path = NULL;
+    const char *pop_s = NULL, *gen_s = NULL, *seed_s = NULL, *threads_s = NULL;
+    bool resume = false, verify_front = false, quiet = false;
+    for (int i = 1; i < argc; ++i) {
+        const char *v = NULL;
+        if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
+            out_dir = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--cycle", &v)) {
+            cycle_path = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--pop", &v)) {
+            pop_s = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--generations", &v)) {
+            gen_s = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--seed", &v)) {
+            seed_s = v;
+        } else if (pmopt_cli_option(argc, argv, &i, "--threads", &v)) {
+            threads_s = v;
+        } else if (strcmp(argv[i], "--resume") == 0) {
+            resume = true;
+            continue;
+        } else if (strcmp(argv[i], "--verify-front") == 0) {
+            verify_front = true;
+            continue;
+        } else if (strcmp(argv[i], "--quiet") == 0) {
+            quiet = true;
+            continue;
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return pmopt_cli_usage_error("optimize", "unknown option '%s'", argv[i]);
+        } else if (config_path == NULL) {
+            config_path = argv[i];
+            continue;
+        } else {
+            return pmopt_cli_usage_error("optimize", "unexpected argument '%s'", argv[i]);
+        }
+        if (v == NULL) {
+            return pmopt_cli_usage_error("optimize", "%s needs a value", argv[i]);
+        }
+    }
+    if (config_path == NULL) {
+        return pmopt_cli_usage_error("optimize", "missing CONFIG");
+    }
+    if (out_dir == NULL) {
+        return pmopt_cli_usage_error("optimize", "missing --out RUN");
+    }
+    pmopt_optimize_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.config_path = config_path;
+    rq.out_dir = out_dir;
+    rq.cycle_path = cycle_path;
+    rq.resume = resume;
+    rq.verify_front = verify_front;
+    rq.quiet = quiet;
+    rq.pop_s = pop_s;
+    rq.gen_s = gen_s;
+    rq.seed_s = seed_s;
+    rq.threads_s = threads_s;
+    pmopt_optimize_summary sum;
+    return pmopt_optimize_run(&rq, &sum);
 }
