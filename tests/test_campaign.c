@@ -1,0 +1,171 @@
+/*
+ * test_campaign.c -- the campaign's variables, objectives and constraints
+ * (cli/campaign.h) and 'pmopt optimize' input checks: default bounds, a row
+ * key against a field key, fixed variables, inverted bounds reported at
+ * their line, the graded ordering constraint, objectives equal to a direct
+ * closed-loop run, the third objective, and a run directory that is reused
+ * without --resume or resumed with another config.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "campaign.h"
+
+static size_t field_index(const char *name)
+{
+    for (size_t k = 0; k < PM_N_VEC; ++k) {
+        if (strcmp(pm_field(k)->name, name) == 0) {
+            return k;
+        }
+    }
+    fail_msg("no field %s", name);
+    return 0;
+}
+
+static void bounds_resolve(void **state)
+{
+    (void)state;
+    static pmopt_config cfg;
+    pmo_err err;
+    assert_int_equal(pmopt_config_load("tests/data/campaign_bounds.ini", &cfg, &err), PMO_OK);
+    campaign_vars v;
+    assert_int_equal(campaign_vars_resolve(&cfg, &v, &err), PMO_OK);
+    size_t k = field_index("drive_normal.powersplit");
+    assert_true(v.lo[k] == 0.25 && v.hi[k] == 0.75 && !v.fixed[k]);
+    k = field_index("brake_sc.powersplit");
+    assert_true(v.lo[k] == 0.0 && v.hi[k] == 1.0);
+    k = field_index("b_min");
+    assert_true(v.fixed[k] && v.value[k] == 0.3);
+    assert_int_equal(v.n_free, PM_N_VEC - 3);
+    /* the default fuel-cell bound is its maximum bus current: P_in = 4 x 26 V x
+     * 46 A = 4784 W through the converter, whose efficiency falls linearly from
+     * 0.98 at 70 % to 0.975 at 100 % of 4.8 kW: P = 4784 (0.98 - (P/4800 - 0.7)/60)
+     * in closed form, over 500 V, rounded down to mA */
+    k = field_index("drive_normal.i_fcin_A");
+    double p_W = 4784.0 * (0.98 + 0.7 / 60.0) / (1.0 + 4784.0 / (4800.0 * 60.0));
+    assert_true(v.lo[k] == 0.0);
+    assert_true(fabs(v.hi[k] - p_W / 500.0) < 1e-3);
+}
+
+static void inverted_bounds_name_their_line(void **state)
+{
+    (void)state;
+    static pmopt_config cfg;
+    pmo_err err;
+    assert_int_equal(pmopt_config_load("tests/data/campaign_bounds_inverted.ini", &cfg, &err),
+                     PMO_OK);
+    campaign_vars v;
+    assert_int_equal(campaign_vars_resolve(&cfg, &v, &err), PMO_ERR_PARSE);
+    assert_non_null(strstr(err.msg, "tests/data/campaign_bounds_inverted.ini:9: "));
+    assert_non_null(strstr(err.msg, "b_max"));
+}
+
+static void objectives_and_constraints(void **state)
+{
+    (void)state;
+    static pmopt_config cfg;
+    pmo_err err;
+    cycle cyc;
+    assert_int_equal(pmopt_config_load("configs/reference.ini", &cfg, &err), PMO_OK);
+    assert_int_equal(pmopt_config_load_cycle(&cfg, NULL, &cyc, &err), PMO_OK);
+    campaign c;
+    assert_int_equal(campaign_create(&c, &cfg, &cyc, 1, &err), PMO_OK);
+    /* the non-optimal set as an NSGA-II vector (all variables are free here) */
+    assert_int_equal(c.vars.n_free, PM_N_VEC);
+    pm_params pp;
+    pm_params_nonoptimal(&pp);
+    double x[PM_N_VEC];
+    pm_params_to_vector(&pp, x);
+    double f[CAMPAIGN_MAX_OBJ], g[CAMPAIGN_N_CON];
+    assert_int_equal(campaign_eval(x, f, g, 0, &c), 0);
+    sim_result r;
+    assert_int_equal(sim_run(&c.setup, &pp, SIM_FIDELITY_FAST, &c.ws[0], NULL, NULL, &r, &err),
+                     PMO_OK);
+    assert_memory_equal(&f[0], &(double){r.j_fc_J / 1e3}, sizeof f[0]);
+    assert_memory_equal(&f[1], &r.penalty, sizeof f[1]);
+    assert_true(fabs(r.penalty - (fabs(r.dsoc_bat) + fabs(r.dsoc_sc))) < 1e-15);
+    for (size_t k = 0; k < CAMPAIGN_N_CON; ++k) {
+        assert_true(g[k] <= 0.0); /* the non-optimal set is feasible */
+    }
+    assert_true(fabs(g[1] - (0.15 - r.soc_bat_min)) < 1e-15);
+    /* B_min above B_max: graded violation, not simulated */
+    size_t kmin = field_index("b_min"), kmax = field_index("b_max");
+    x[kmin] = 0.7;
+    x[kmax] = 0.65;
+    assert_int_equal(campaign_eval(x, f, g, 0, &c), 0);
+    double h = pp.soc_hyst;
+    assert_true(fabs(g[5] - (2.0 * h + 1e-9 + 0.05)) < 1e-12);
+    assert_true(f[0] > 1e29);
+    campaign_destroy(&c);
+    /* a third objective: the battery current's RMS */
+    snprintf(cfg.optimize.f3, sizeof cfg.optimize.f3, "i_bat_rms");
+    assert_int_equal(campaign_create(&c, &cfg, &cyc, 1, &err), PMO_OK);
+    assert_int_equal(c.n_obj, 3);
+    pm_params_to_vector(&pp, x);
+    assert_int_equal(campaign_eval(x, f, g, 0, &c), 0);
+    assert_memory_equal(&f[2], &r.i_bat_rms_A, sizeof f[2]);
+    assert_string_equal(campaign_obj_name(&c, 2), "f3_i_bat_rms_A");
+    campaign_destroy(&c);
+    cycle_free(&cyc);
+}
+
+static int run_status(const char *cmd)
+{
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void run_directory_rules(void **state)
+{
+    (void)state;
+    const char *pmopt = getenv("PMOPT") != NULL ? getenv("PMOPT") : "build/pmopt";
+    const char *build = getenv("BUILD") != NULL ? getenv("BUILD") : "build";
+    char dir[256], cmd[4096];
+    snprintf(dir, sizeof dir, "%s/test_campaign_%ld", build, (long)getpid());
+    snprintf(cmd, sizeof cmd,
+             "rm -rf %s && %s optimize configs/reference.ini --out %s --pop 4 --generations 0 "
+             "--quiet >/dev/null 2>&1",
+             dir, pmopt, dir);
+    assert_int_equal(run_status(cmd), 0);
+    /* the same directory again, without --resume: refused, nothing changed */
+    snprintf(cmd, sizeof cmd,
+             "cp %s/front.csv %s/front.before && %s optimize configs/reference.ini --out %s "
+             "--pop 4 --generations 0 --quiet 2>/dev/null; s=$?; cmp -s %s/front.csv "
+             "%s/front.before && exit $s; exit 99",
+             dir, dir, pmopt, dir, dir, dir);
+    assert_int_equal(run_status(cmd), 2);
+    /* resuming with another config: refused */
+    snprintf(cmd, sizeof cmd,
+             "%s optimize tests/data/campaign_bounds.ini --out %s --resume --quiet 2>/dev/null",
+             pmopt, dir);
+    assert_int_equal(run_status(cmd), 2);
+    /* an odd population and a missing --out */
+    snprintf(cmd, sizeof cmd, "%s optimize configs/reference.ini --out %s/x --pop 5 2>/dev/null",
+             pmopt, dir);
+    assert_int_equal(run_status(cmd), 2);
+    snprintf(cmd, sizeof cmd, "%s optimize configs/reference.ini 2>/dev/null", pmopt);
+    assert_int_equal(run_status(cmd), 2);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(run_status(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(bounds_resolve),
+        cmocka_unit_test(inverted_bounds_name_their_line),
+        cmocka_unit_test(objectives_and_constraints),
+        cmocka_unit_test(run_directory_rules),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
