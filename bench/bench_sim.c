@@ -59,25 +59,38 @@ int main(int argc, char **argv)
     pm_params pp;
     pm_params_nonoptimal(&pp);
     pp.ts_s = cfg.sim.ts_s;
-    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta};
+    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta, false};
     sim_workspace ws;
     sim_workspace_init(&ws);
     sim_result res;
 
     enum { FAST_RUNS = 31 };
     double t_fast[FAST_RUNS];
-    for (size_t r = 0; r < FAST_RUNS; ++r) {
-        double t0 = now_s();
-        if (sim_run(&setup, &pp, SIM_FIDELITY_FAST, &ws, NULL, NULL, &res, &err) != PMO_OK) {
-            fprintf(stderr, "bench_sim: %s\n", err.msg);
-            return 1;
+    double fast_ms = 0.0;
+    /* as the optimizer evaluates (no loss breakdown), then with it (simulate) */
+    for (int detail = 0; detail < 2; ++detail) {
+        setup.skip_energy_detail = detail == 0;
+        for (size_t r = 0; r < FAST_RUNS; ++r) {
+            double t0 = now_s();
+            if (sim_run(&setup, &pp, SIM_FIDELITY_FAST, &ws, NULL, NULL, &res, &err) != PMO_OK) {
+                fprintf(stderr, "bench_sim: %s\n", err.msg);
+                return 1;
+            }
+            t_fast[r] = now_s() - t0;
         }
-        t_fast[r] = now_s() - t0;
+        double ms = 1e3 * median(t_fast, FAST_RUNS);
+        if (detail == 0) {
+            fast_ms = ms;
+            printf("closed loop, fast fidelity (search evaluation): %zu samples, median %.2f ms "
+                   "over %d runs (goal <= 10 ms: %.2fx of goal; aim 5 ms), %.1f ns/sample\n",
+                   load.n, ms, FAST_RUNS, ms / 10.0, ms * 1e6 / (double)load.n);
+        } else {
+            printf("closed loop, fast fidelity with the loss breakdown (simulate): median %.2f "
+                   "ms\n",
+                   ms);
+        }
     }
-    double fast_ms = 1e3 * median(t_fast, FAST_RUNS);
-    printf("closed loop, fast fidelity: %zu samples, median %.2f ms over %d runs "
-           "(goal <= 10 ms: %.2fx of goal; aim 5 ms), %.1f ns/sample\n",
-           load.n, fast_ms, FAST_RUNS, fast_ms / 10.0, fast_ms * 1e6 / (double)load.n);
+    setup.skip_energy_detail = false;
 
     /* The controller step alone, on the same load and SoCs held mid-window. */
     pm_state st;

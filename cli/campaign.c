@@ -150,7 +150,8 @@ pmo_status campaign_create(campaign *c, const pmopt_config *cfg, const cycle *cy
     if (st != PMO_OK) {
         return st;
     }
-    c->setup = (sim_setup){&cfg->plant, &c->load, cfg->objective.alpha, cfg->objective.beta};
+    /* the search needs the objectives and constraints, not the loss breakdown */
+    c->setup = (sim_setup){&cfg->plant, &c->load, cfg->objective.alpha, cfg->objective.beta, true};
     pm_params_nonoptimal(&c->base);
     c->base.ts_s = cfg->sim.ts_s;
     c->f1_is_h2 = strcmp(cfg->objective.f1, "h2") == 0;

@@ -162,7 +162,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
                        "i_fc_src_A,i_bat_src_A,i_sc_src_A,mode\n");
     }
 
-    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta};
+    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta, false};
     sim_workspace ws;
     sim_workspace_init(&ws);
     sim_result res;

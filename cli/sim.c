@@ -161,6 +161,7 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
         st = plant_sim_reset(ws->dyn, soc_bat, soc_sc, err);
     } else {
         st = plant_fast_reset(&ws->fast, plant, soc_bat, soc_sc, load->ts_s, err);
+        ws->fast.energy_detail = !setup->skip_energy_detail;
     }
     if (st != PMO_OK) {
         result_set_nan(res);
@@ -255,9 +256,9 @@ pmo_status sim_run(const sim_setup *setup, const pm_params *pp, sim_fidelity fid
         res->e_bat_J = pf->e_bat_J;
         res->e_sc_J = pf->e_sc_J;
         res->e_loss_dcdc_J = pf->e_loss_dcdc_J;
-        res->e_loss_storage_J = pf->e_loss_bat_J + pf->e_loss_sc_J;
-        res->e_bat_store_J = pf->e_bat_store_J;
-        res->e_sc_store_J = pf->e_sc_store_J;
+        res->e_loss_storage_J = pf->energy_detail ? pf->e_loss_bat_J + pf->e_loss_sc_J : NAN;
+        res->e_bat_store_J = pf->energy_detail ? pf->e_bat_store_J : NAN;
+        res->e_sc_store_J = pf->energy_detail ? pf->e_sc_store_J : NAN;
         res->bus_dev_max_frac = NAN;
     }
     res->e_total_J = res->j_fc_J + res->e_bat_J + res->e_sc_J;

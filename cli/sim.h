@@ -39,6 +39,9 @@ typedef struct sim_setup {
     const veh_demand *load;      /* bus load per sample (its ts_s is the controller's Ts) */
     double alpha;                /* penalty weight of |dSoC_bat| (eq 52) */
     double beta;                 /* penalty weight of |dSoC_sc| (eq 53) */
+    bool skip_energy_detail;     /* fast fidelity: skip the loss and stored-energy terms
+                                    (e_loss_storage_J, e_*_store_J become NaN); the
+                                    trajectory and every objective are unchanged */
 } sim_setup;
 
 /* Per-thread scratch: the dynamic plant is created on first use and reused. */

@@ -57,6 +57,7 @@ pmo_status plant_fast_reset(plant_fast *pf, const plant_params *params, double s
     pf->soc_sc = sc_soc(&params->sc, &pf->sc);
     pf->e_sc_cap_J = sc_energy_J(&params->sc, &pf->sc);
     pf->fc_req_A = NAN;
+    pf->energy_detail = true;
     pf->sc_r1_Ohm = sc_bank_r1_Ohm(&params->sc);
     pf->sc_rp_Ohm = sc_bank_rp_Ohm(&params->sc);
     pf->sc_r2_Ohm = sc_bank_r2_Ohm(&params->sc);
@@ -159,28 +160,35 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
                         pf->t_s);
     }
     double ocv1_V = bat_ocv_hint_V(bp, pf->bat.soc, &pf->seg_ocv);
-    /* sc_energy_J and sc_soc with the bank values kept above */
-    double e_sc_cap1_J = 0.5 * pf->sc_c_F * pf->sc.u_2_V * pf->sc.u_2_V +
-                         0.5 * pf->sc_cp_F * pf->sc.u_p_V * pf->sc.u_p_V;
+    if (pf->energy_detail) {
+        /* sc_energy_J with the bank values kept above */
+        double e_sc_cap1_J = 0.5 * pf->sc_c_F * pf->sc.u_2_V * pf->sc.u_2_V +
+                             0.5 * pf->sc_cp_F * pf->sc.u_p_V * pf->sc.u_p_V;
 
-    /* Losses in closed form: RC voltages are exponentials under constant current. */
-    double loss_bat_J =
-        bp->r_s_Ohm * i_bat_A * i_bat_A * dt_s +
-        rc_branch_square_integral(&bstp->ts, b0.u_ts_V, -i_bat_A * bp->r_ts_Ohm) / bp->r_ts_Ohm +
-        rc_branch_square_integral(&bstp->tl, b0.u_tl_V, -i_bat_A * bp->r_tl_Ohm) / bp->r_tl_Ohm;
-    double rp_Ohm = pf->sc_rp_Ohm;
-    double r2_Ohm = pf->sc_r2_Ohm;
-    double loss_sc_J;
-    if (sc_closed) {
-        /* Rare (above the rated voltage): the R_3 bleed and the RC losses
-         * are counted at the start state of the sample. */
-        double u_cap_V = s0.u_p_V + s0.u_2_V;
-        loss_sc_J = (r1_Ohm * i_sc_A * i_sc_A + u_cap_V * u_cap_V / pf->sc_r3_Ohm +
-                     s0.u_p_V * s0.u_p_V / rp_Ohm + s0.u_2_V * s0.u_2_V / r2_Ohm) * dt_s;
-    } else {
-        loss_sc_J = r1_Ohm * i_sc_A * i_sc_A * dt_s +
-                    rc_branch_square_integral(&sstp->p, s0.u_p_V, -i_sc_A * rp_Ohm) / rp_Ohm +
-                    rc_branch_square_integral(&sstp->main, s0.u_2_V, -i_sc_A * r2_Ohm) / r2_Ohm;
+        /* Losses in closed form: RC voltages are exponentials under constant current. */
+        double loss_bat_J =
+            bp->r_s_Ohm * i_bat_A * i_bat_A * dt_s +
+            rc_branch_square_integral(&bstp->ts, b0.u_ts_V, -i_bat_A * bp->r_ts_Ohm) / bp->r_ts_Ohm +
+            rc_branch_square_integral(&bstp->tl, b0.u_tl_V, -i_bat_A * bp->r_tl_Ohm) / bp->r_tl_Ohm;
+        double rp_Ohm = pf->sc_rp_Ohm;
+        double r2_Ohm = pf->sc_r2_Ohm;
+        double loss_sc_J;
+        if (sc_closed) {
+            /* Rare (above the rated voltage): the R_3 bleed and the RC losses
+             * are counted at the start state of the sample. */
+            double u_cap_V = s0.u_p_V + s0.u_2_V;
+            loss_sc_J = (r1_Ohm * i_sc_A * i_sc_A + u_cap_V * u_cap_V / pf->sc_r3_Ohm +
+                         s0.u_p_V * s0.u_p_V / rp_Ohm + s0.u_2_V * s0.u_2_V / r2_Ohm) * dt_s;
+        } else {
+            loss_sc_J = r1_Ohm * i_sc_A * i_sc_A * dt_s +
+                        rc_branch_square_integral(&sstp->p, s0.u_p_V, -i_sc_A * rp_Ohm) / rp_Ohm +
+                        rc_branch_square_integral(&sstp->main, s0.u_2_V, -i_sc_A * r2_Ohm) / r2_Ohm;
+        }
+        pf->e_bat_store_J += 0.5 * (ocv0_V + ocv1_V) * i_bat_A * dt_s;
+        pf->e_sc_store_J += pf->e_sc_cap_J - e_sc_cap1_J;
+        pf->e_sc_cap_J = e_sc_cap1_J;
+        pf->e_loss_bat_J += loss_bat_J;
+        pf->e_loss_sc_J += loss_sc_J;
     }
 
     /* Energy bookkeeping. */
@@ -189,15 +197,10 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     pf->m_h2_kg += fco->mdot_h2_kgps * dt_s;
     pf->e_bat_J += p_bat_src_W * dt_s;
     pf->e_sc_J += p_sc_src_W * dt_s;
-    pf->e_bat_store_J += 0.5 * (ocv0_V + ocv1_V) * i_bat_A * dt_s;
-    pf->e_sc_store_J += pf->e_sc_cap_J - e_sc_cap1_J;
     pf->ocv_bat_V = ocv1_V;
-    pf->e_sc_cap_J = e_sc_cap1_J;
     pf->soc_sc = pf->sc.u_2_V * fabs(pf->sc.u_2_V) / (pf->sc_u_max_V * pf->sc_u_max_V);
     pf->e_loss_dcdc_J += ((p_fc_src_W - p_fc_out_W) + (p_bat_src_W - p_bat_out_W) +
                           (p_sc_src_W - p_sc_out_W)) * dt_s;
-    pf->e_loss_bat_J += loss_bat_J;
-    pf->e_loss_sc_J += loss_sc_J;
     double p_bus_W = p_fc_out_W + p_bat_out_W + p_sc_out_W;
     double p_req_W = (req->i_fc_A > 0.0 ? req->i_fc_A : 0.0) * u_bus_V +
                      req->i_bat_A * u_bus_V + req->i_sc_A * u_bus_V;

@@ -45,6 +45,8 @@ typedef struct plant_fast {
     /* LUT segment hints of the tables read every sample (lut1d_eval_hint) */
     size_t seg_ocv, seg_eta_bat, seg_eta_sc, seg_eta_fc;
     double t_s;
+    bool energy_detail;     /* accumulate the loss and stored-energy terms below (true
+                               after reset; false skips them, the states are the same) */
     double e_fc_J;          /* fuel-cell electric energy at its terminals (eq 50) */
     double m_h2_kg;         /* hydrogen mass (eq 49) */
     double e_bat_J;         /* energy delivered at the battery terminals (net) */

@@ -30,7 +30,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err.msg);
         return 2;
     }
-    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta};
+    sim_setup setup = {&cfg.plant, &load, cfg.objective.alpha, cfg.objective.beta, true};
     sim_workspace ws;
     sim_workspace_init(&ws);
     sim_result r;

@@ -42,7 +42,7 @@ static int setup_reference(void **state)
     pm_params_nonoptimal(&fx.pp);
     fx.pp.ts_s = fx.cfg.sim.ts_s;
     fx.setup = (sim_setup){&fx.cfg.plant, &fx.load, fx.cfg.objective.alpha,
-                           fx.cfg.objective.beta};
+                           fx.cfg.objective.beta, false};
     *state = &fx;
     return 0;
 }
@@ -142,6 +142,22 @@ static void reproducible_in_threads(void **state)
     }
 }
 
+static void energy_detail_does_not_change_the_run(void **state)
+{
+    const fixture *fx = *state;
+    sim_result full, lean;
+    run_ok(fx, SIM_FIDELITY_FAST, &full);
+    fixture f2 = *fx;
+    f2.setup.skip_energy_detail = true;
+    run_ok(&f2, SIM_FIDELITY_FAST, &lean);
+    assert_memory_equal(&lean.j_fc_J, &full.j_fc_J, sizeof full.j_fc_J);
+    assert_memory_equal(&lean.h2_kg, &full.h2_kg, sizeof full.h2_kg);
+    assert_memory_equal(&lean.penalty, &full.penalty, sizeof full.penalty);
+    assert_memory_equal(&lean.soc_sc_min, &full.soc_sc_min, sizeof full.soc_sc_min);
+    assert_memory_equal(&lean.i_bat_rms_A, &full.i_bat_rms_A, sizeof full.i_bat_rms_A);
+    assert_true(isnan(lean.e_loss_storage_J) && !isnan(full.e_loss_storage_J));
+}
+
 static void bad_params_and_plant_failure(void **state)
 {
     const fixture *fx = *state;
@@ -172,6 +188,7 @@ int main(void)
         cmocka_unit_test(fast_energy_balance),
         cmocka_unit_test(nonoptimal_meets_load_within_bounds),
         cmocka_unit_test(reproducible_in_threads),
+        cmocka_unit_test(energy_detail_does_not_change_the_run),
         cmocka_unit_test(bad_params_and_plant_failure),
         cmocka_unit_test(fast_and_dynamic_agree),
     };
