@@ -2,7 +2,8 @@
  * cmd_optimize.c -- 'pmopt optimize CONFIG --out RUN ...': the NSGA-II
  * campaign of issue 5 (campaign.h) with its run directory:
  *   RUN/manifest.ini     what was run (config name and hash, seed, budget,
- *                        threads, version, evaluations, failures, wall time,
+ *                        threads, version, evaluations, failures, dynamic
+ *                        re-simulations and how many failed, wall time,
  *                        status) and the fixed controller settings
  *   RUN/config.ini       a byte copy of the configuration
  *   RUN/checkpoint       NSGA-II state after the last generation (resume)
@@ -10,7 +11,8 @@
  *   RUN/convergence.csv  one row per generation
  *   RUN/front.png, RUN/convergence.png and their gnuplot scripts
  * Every file is written to a temporary name and renamed.  SIGINT/SIGTERM stop
- * after the current generation with a consistent checkpoint and front.
+ * after the current generation with a consistent checkpoint and front.  A
+ * resume of a run killed before its first checkpoint starts it again.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -58,7 +60,8 @@ static void optimize_usage(FILE *out)
             "Objectives: f1 = J_FC [kJ] (or H2 [g]), f2 = alpha|dSoC_b| + beta|dSoC_sc|.\n"
             "Budget and bounds: [optimize] and [optimize.bounds] of CONFIG; options override.\n\n"
             "  --out RUN        run directory (new, or with --resume an interrupted one)\n"
-            "  --resume         continue RUN from its checkpoint (same config)\n"
+            "  --resume         continue RUN from its checkpoint (same config; a run killed\n"
+            "                   before its first checkpoint starts again)\n"
             "  --verify-front   re-simulate every front row with the dynamic fidelity\n"
             "                   (default: the two extremes and the knee)\n"
             "  --threads T      evaluation threads (default: [optimize] threads, 0 = all cores)\n"
@@ -254,6 +257,7 @@ typedef struct run_info {
     const pmopt_config *cfg;
     const char *overrides;
     size_t pop, generations, threads, evaluations, failures, generation;
+    size_t dyn_runs, dyn_failures; /* dynamic re-simulations of front rows, failed ones */
     uint64_t seed;
     double wall_s;
     const char *status;
@@ -272,11 +276,12 @@ static pmo_status manifest_write(const char *path, const run_info *ri, pmo_err *
             "; pmopt optimize run manifest\n[run]\nconfig = %s\nconfig_file = config.ini\n"
             "config_hash = %016" PRIx64 "\npmopt_version = %s\nseed = %" PRIu64 "\npop = %zu\n"
             "generations = %zu\ngeneration = %zu\nthreads = %zu\nevaluations = %zu\n"
-            "failures = %zu\nwall_s = %.3f\nstatus = %s\nf1 = %s\nn_obj = %zu\n"
+            "failures = %zu\ndyn_runs = %zu\ndyn_failures = %zu\nwall_s = %.3f\nstatus = %s\n"
+            "f1 = %s\nn_obj = %zu\n"
             "n_free_vars = %zu\noverrides = %s\nhv_ref = %.17g, %.17g",
             ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
             ri->generations, ri->generation, ri->threads, ri->evaluations, ri->failures,
-            ri->wall_s, ri->status, campaign_obj_name(c, 0), c->n_obj, c->vars.n_free,
+            ri->dyn_runs, ri->dyn_failures, ri->wall_s, ri->status, campaign_obj_name(c, 0), c->n_obj, c->vars.n_free,
             ri->overrides[0] != '\0' ? ri->overrides : "none", c->hv_ref[0], c->hv_ref[1]);
     if (c->n_obj > 2) {
         fprintf(f.fp, ", %.17g", c->hv_ref[2]);
@@ -483,11 +488,13 @@ static pmo_status front_write(const char *path, const pmopt_front *t, pmo_err *e
     return pmo_atomic_commit(&f, err);
 }
 
-/* Re-simulates the chosen rows with the dynamic fidelity, in parallel. */
-static void front_verify_dynamic(front_row *rows, const size_t *which, size_t n_which,
-                                 campaign *c, size_t n_threads)
+/* Re-simulates the chosen rows with the dynamic fidelity, in parallel.  A
+ * failed simulation leaves the row's dyn values NaN; returns their count. */
+static size_t front_verify_dynamic(front_row *rows, const size_t *which, size_t n_which,
+                                   campaign *c, size_t n_threads)
 {
-#pragma omp parallel for schedule(dynamic, 1) num_threads((int)n_threads)
+    size_t n_failed = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads((int)n_threads) reduction(+ : n_failed)
     for (size_t j = 0; j < n_which; ++j) {
         front_row *fr = &rows[which[j]];
         pm_params pp = c->base;
@@ -499,8 +506,10 @@ static void front_verify_dynamic(front_row *rows, const size_t *which, size_t n_
             for (size_t k = 0; k < CAMPAIGN_MAX_OBJ; ++k) {
                 fr->dyn[k] = NAN;
             }
+            ++n_failed;
         }
     }
+    return n_failed;
 }
 
 /* ---- progress ---- */
@@ -624,11 +633,12 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
             "- config: `%s` (hash %016" PRIx64 "), copied as `config.ini`\n"
             "- pmopt %s, seed %" PRIu64 ", population %zu, %zu of %zu generations (%s)\n"
             "- %zu evaluations, %zu failed simulations, %zu threads, %.1f s\n"
+            "- %zu dynamic re-simulations of front rows, %zu failed (their dyn values are nan)\n"
             "- %zu decision variables searched, %zu fixed; objectives `%s`, `f2_penalty`%s\n"
             "- hypervolume reference point: %.6g, %.6g\n\n",
             ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
             ri->generation, ri->generations, ri->status, ri->evaluations, ri->failures,
-            ri->threads, ri->wall_s, c->vars.n_free, (size_t)PM_N_VEC - c->vars.n_free, f1n,
+            ri->threads, ri->wall_s, ri->dyn_runs, ri->dyn_failures, c->vars.n_free, (size_t)PM_N_VEC - c->vars.n_free, f1n,
             c->n_obj > 2 ? ", `f3_i_bat_rms_A`" : "", c->hv_ref[0], c->hv_ref[1]);
     fprintf(f.fp, "## Front (%zu feasible non-dominated rows, `front.csv`)\n\n", n_rows);
     if (n_rows > 0) {
@@ -758,12 +768,6 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
                     manifest_path, mc.overrides, ov);
             goto done;
         }
-        if (!file_exists(ckpt_path)) {
-            fprintf(stderr, "%s:0: no checkpoint (expected a run interrupted after its first "
-                            "generation)\n",
-                    ckpt_path);
-            goto done;
-        }
         /* the run's own budget, unless the command line extends it */
         o->seed = mc.seed;
         o->pop = mc.pop;
@@ -820,8 +824,8 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
     pc.quiet = quiet;
     pc.tty = isatty(STDERR_FILENO) != 0;
     pc.t0_s = now_s();
-    run_info ri = {cfg, overrides, o->pop, o->generations, n_threads, 0, 0, 0, (uint64_t)o->seed, 0.0,
-                   "running", &c};
+    run_info ri = {cfg, overrides, o->pop, o->generations, n_threads, 0, 0, 0, 0, 0,
+                   (uint64_t)o->seed, 0.0, "running", &c};
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -833,6 +837,11 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
     pmo_status st;
     if (resume) {
         remove_stale_temporaries(out_dir);
+    }
+    /* A run killed before its first checkpoint (during the initial
+     * population) has nothing to resume from: it starts generation 0 again,
+     * which gives the same population (same seed and budget, read above). */
+    if (resume && file_exists(ckpt_path)) {
         st = nsga2_resume(run, ckpt_path, &err);
         if (st != PMO_OK) {
             pmopt_cli_input_error(&err);
@@ -948,10 +957,12 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
                     all != NULL ? n_rows : n_which);
         }
         if (all != NULL) {
-            front_verify_dynamic(rows, all, n_rows, &c, n_threads);
+            ri.dyn_runs = n_rows;
+            ri.dyn_failures = front_verify_dynamic(rows, all, n_rows, &c, n_threads);
             free(all);
         } else {
-            front_verify_dynamic(rows, which, n_which, &c, n_threads);
+            ri.dyn_runs = n_which;
+            ri.dyn_failures = front_verify_dynamic(rows, which, n_which, &c, n_threads);
         }
     }
     front_to_table(rows, n_rows, &c, table, table_values);
