@@ -31,12 +31,8 @@ static int run_once(const pmopt_config *cfg, const cycle *cyc, size_t threads, d
         return 1;
     }
     double lower[PM_N_VEC], upper[PM_N_VEC];
-    for (size_t j = 0; j < c.vars.n_free; ++j) {
-        lower[j] = c.vars.lo[c.vars.free_index[j]];
-        upper[j] = c.vars.hi[c.vars.free_index[j]];
-    }
-    nsga2_problem prob = {c.vars.n_free, c.n_obj, CAMPAIGN_N_CON, lower, upper, campaign_eval, &c,
-                          "pmopt-controller"};
+    nsga2_problem prob;
+    campaign_problem(&c, lower, upper, &prob);
     nsga2_settings set;
     nsga2_settings_default(&set, c.vars.n_free);
     set.pop_size = cfg->optimize.pop;

@@ -192,6 +192,16 @@ void campaign_destroy(campaign *c)
     veh_demand_free(&c->load);
 }
 
+void campaign_problem(campaign *c, double *lower, double *upper, nsga2_problem *prob)
+{
+    for (size_t j = 0; j < c->vars.n_free; ++j) {
+        lower[j] = c->vars.lo[c->vars.free_index[j]];
+        upper[j] = c->vars.hi[c->vars.free_index[j]];
+    }
+    *prob = (nsga2_problem){c->vars.n_free, c->n_obj, CAMPAIGN_N_CON, lower, upper,
+                            campaign_eval, c, "pmopt-controller"};
+}
+
 void campaign_params(const campaign *c, const double *x, pm_params *pp)
 {
     double full[PM_N_VEC];

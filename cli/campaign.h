@@ -85,6 +85,10 @@ pmo_status campaign_create(campaign *c, const pmopt_config *cfg, const cycle *cy
                            size_t n_threads, pmo_err *err);
 void campaign_destroy(campaign *c);
 
+/* The NSGA-II problem of the campaign: its free variables' bounds (written
+ * into caller arrays of PM_N_VEC), objectives, constraints and callback. */
+void campaign_problem(campaign *c, double *lower, double *upper, nsga2_problem *prob);
+
 /* NSGA-II evaluation callback (nsga2_eval_fn) with 'user' = campaign. */
 int campaign_eval(const double *x, double *f, double *g, size_t thread, void *user);
 

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "cfg.h"
+#include "pmo_io.h"
 
 #define PMOPT_FNV_OFFSET 14695981039346656037ULL
 #define PMOPT_FNV_PRIME 1099511628211ULL
@@ -236,46 +237,7 @@ void pmopt_config_defaults(pmopt_config *cfg)
 /* Reads a whole file; the caller frees '*data'. */
 static pmo_status pmopt_read_file(const char *path, char **data, size_t *len, pmo_err *err)
 {
-    *data = NULL;
-    *len = 0;
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a readable file)", path,
-                        strerror(errno));
-    }
-    size_t cap = 4096;
-    size_t n = 0;
-    char *buf = malloc(cap);
-    pmo_status st = buf == NULL ? pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path)
-                                : PMO_OK;
-    while (st == PMO_OK) {
-        if (n == cap) {
-            char *bigger = realloc(buf, 2 * cap);
-            if (bigger == NULL) {
-                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n, fp);
-        n += got;
-        if (got == 0) {
-            if (ferror(fp)) {
-                st = pmo_fail(err, PMO_ERR_IO, "%s:0: read error (expected a readable file)",
-                              path);
-            }
-            break;
-        }
-    }
-    fclose(fp);
-    if (st != PMO_OK) {
-        free(buf);
-        return st;
-    }
-    *data = buf;
-    *len = n;
-    return PMO_OK;
+    return pmo_read_file(path, (size_t)1 << 24, "a readable file", data, len, err);
 }
 
 pmo_status pmopt_config_file_hash(const char *path, uint64_t *hash, pmo_err *err)

@@ -6,13 +6,13 @@
  */
 #include "front_io.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cfg.h"
+#include "pmo_io.h"
 
 /* Next line of text[pos..len): its start and length (without '\n', '\r'). */
 static bool next_line(const char *text, size_t len, size_t *pos, const char **line,
@@ -138,33 +138,9 @@ pmo_status pmopt_front_read(const char *path, pmopt_front *fr, pmo_err *err)
 {
     fr->values = NULL;
     fr->n_rows = fr->n_cols = 0;
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a front.csv)", path,
-                        strerror(errno));
-    }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    pmo_status st = PMO_OK;
-    while (buf != NULL) {
-        if (len == cap) {
-            char *bigger = realloc(buf, 2 * cap);
-            if (bigger == NULL) {
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            break;
-        }
-    }
-    if (buf == NULL || ferror(fp)) {
-        st = pmo_fail(err, PMO_ERR_IO, "%s:0: read failed", path);
-    }
-    fclose(fp);
+    char *buf = NULL;
+    size_t len = 0;
+    pmo_status st = pmo_read_file(path, (size_t)1 << 28, "a front.csv", &buf, &len, err);
     if (st == PMO_OK) {
         st = pmopt_front_parse(buf, len, path, fr, err);
     }

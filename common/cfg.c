@@ -27,6 +27,7 @@
  * configuration variables are only read).
  */
 #include "cfg.h"
+#include "pmo_io.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -773,44 +774,10 @@ pmo_status cfg_parse_file(const char *path, const cfg_binding *bindings, size_t 
     if (path == NULL) {
         return pmo_fail(err, PMO_ERR_ARG, "cfg_parse_file: NULL path");
     }
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a readable INI file)",
-                        path, strerror(errno));
-    }
-    size_t cap = 4096;
+    char *buf = NULL;
     size_t len = 0;
-    char *buf = malloc(cap);
-    pmo_status st = PMO_OK;
-    while (buf != NULL) {
-        if (len == cap) {
-            if (cap >= CFG_MAX_FILE_BYTES) {
-                st = pmo_fail(err, PMO_ERR_PARSE, "%s:0: file too large (expected at most %zu "
-                              "bytes)", path, (size_t)CFG_MAX_FILE_BYTES);
-                break;
-            }
-            char *bigger = realloc(buf, cap * 2);
-            if (bigger == NULL) {
-                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            if (ferror(fp)) {
-                st = pmo_fail(err, PMO_ERR_IO, "%s:0: read error (expected a readable file)",
-                              path);
-            }
-            break;
-        }
-    }
-    fclose(fp);
-    if (buf == NULL) {
-        return pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
-    }
+    pmo_status st = pmo_read_file(path, CFG_MAX_FILE_BYTES, "a readable INI file", &buf, &len,
+                                  err);
     if (st == PMO_OK) {
         st = cfg_parse_buffer(buf, len, path, bindings, n_bindings, err);
     }
@@ -859,29 +826,12 @@ size_t cfg_find_line(const char *text, size_t len, const char *section, const ch
 
 size_t cfg_find_line_in_file(const char *path, const char *section, const char *key)
 {
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
+    char *buf = NULL;
+    size_t len = 0;
+    if (pmo_read_file(path, CFG_MAX_FILE_BYTES, "an INI file", &buf, &len, NULL) != PMO_OK) {
         return 0;
     }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    while (buf != NULL) {
-        if (len == cap) {
-            char *bigger = realloc(buf, 2 * cap);
-            if (bigger == NULL) {
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            break;
-        }
-    }
-    fclose(fp);
-    size_t line = buf != NULL ? cfg_find_line(buf, len, section, key) : 0;
+    size_t line = cfg_find_line(buf, len, section, key);
     free(buf);
     return line;
 }

@@ -6,6 +6,7 @@
 #include "pmo_io.h"
 
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -71,4 +72,54 @@ pmo_status pmo_mkdir(const char *path, pmo_err *err)
         return pmo_fail(err, PMO_ERR_IO, "%s: exists and is not a directory", path);
     }
     return pmo_fail(err, PMO_ERR_IO, "%s: cannot create directory (%s)", path, strerror(errno));
+}
+
+pmo_status pmo_read_file(const char *path, size_t max_bytes, const char *what, char **data,
+                         size_t *len, pmo_err *err)
+{
+    *data = NULL;
+    *len = 0;
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected %s)", path,
+                        strerror(errno), what);
+    }
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap + 1);
+    pmo_status st = buf == NULL ? pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path)
+                                : PMO_OK;
+    while (st == PMO_OK) {
+        if (n == cap) {
+            if (cap >= max_bytes) {
+                st = pmo_fail(err, PMO_ERR_PARSE,
+                              "%s:0: file too large (expected %s of at most %zu bytes)", path,
+                              what, max_bytes);
+                break;
+            }
+            char *bigger = realloc(buf, 2 * cap + 1);
+            if (bigger == NULL) {
+                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
+                break;
+            }
+            buf = bigger;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (got == 0) {
+            if (ferror(fp)) {
+                st = pmo_fail(err, PMO_ERR_IO, "%s:0: read error (expected %s)", path, what);
+            }
+            break;
+        }
+    }
+    fclose(fp);
+    if (st != PMO_OK) {
+        free(buf);
+        return st;
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return PMO_OK;
 }

@@ -26,6 +26,15 @@ pmo_status pmo_atomic_commit(pmo_atomic_file *f, pmo_err *err);
 /* Closes and removes the temporary file; the final path is untouched. */
 void pmo_atomic_abort(pmo_atomic_file *f);
 
+/* Reads the whole file 'path' into a new buffer '*data' (NUL-terminated,
+ * '*len' bytes without the NUL; the caller frees it).  At most 'max_bytes'.
+ * 'what' names the expected content in messages ("an INI file").  Errors,
+ * '*data' NULL: PMO_ERR_IO "PATH:0: cannot open: REASON (expected WHAT)" or
+ * "PATH:0: read error ...", PMO_ERR_PARSE "PATH:0: file too large ...",
+ * PMO_ERR_NOMEM. */
+pmo_status pmo_read_file(const char *path, size_t max_bytes, const char *what, char **data,
+                         size_t *len, pmo_err *err);
+
 /* Creates directory 'path' (one level) if it does not exist. */
 pmo_status pmo_mkdir(const char *path, pmo_err *err);
 

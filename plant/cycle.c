@@ -9,6 +9,10 @@
  * converted to m/s with PMO_KPH_PER_MPS.
  */
 #include "cycle.h"
+#include "pmo_io.h"
+
+/* a drive cycle at 10 Hz for a day is ~20 MB of text: 64 MiB is the limit */
+#define CYCLE_MAX_FILE_BYTES ((size_t)1 << 26)
 
 #include <ctype.h>
 #include <errno.h>
@@ -499,37 +503,10 @@ pmo_status cycle_load_csv(const char *path, cycle *out, pmo_err *err)
         return pmo_fail(err, PMO_ERR_ARG, "cycle_load_csv: NULL argument");
     }
     cycle_clear(out);
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a readable CSV file)",
-                        path, strerror(errno));
-    }
-    size_t cap = 65536;
+    char *buf = NULL;
     size_t len = 0;
-    char *buf = malloc(cap);
-    pmo_status st = buf == NULL ? pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path)
-                                : PMO_OK;
-    while (st == PMO_OK) {
-        if (len == cap) {
-            char *bigger = realloc(buf, cap * 2);
-            if (bigger == NULL) {
-                st = pmo_fail(err, PMO_ERR_NOMEM, "%s:0: out of memory", path);
-                break;
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            if (ferror(fp)) {
-                st = pmo_fail(err, PMO_ERR_IO, "%s:0: read error (expected a readable file)",
-                              path);
-            }
-            break;
-        }
-    }
-    fclose(fp);
+    pmo_status st = pmo_read_file(path, CYCLE_MAX_FILE_BYTES, "a readable CSV file", &buf, &len,
+                                  err);
     if (st == PMO_OK) {
         st = cycle_parse_csv(buf, len, path, out, err);
     }
