@@ -1,0 +1,273 @@
+/*
+ * study_util.c -- sizing overrides, the traced closed loop with its SoC
+ * statistics, manifest keys and PNG+SVG plots for 'pmopt sweep' and 'pmopt
+ * study' (study_util.h documents the formats and formulas).
+ */
+#include "study_util.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot.h"
+#include "pmo_io.h"
+#include "units.h"
+
+bool study_appendf(char *buf, size_t cap, size_t *len, const char *fmt, ...)
+{
+    if (*len >= cap) {
+        return false;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + *len, cap - *len, fmt, ap);
+    va_end(ap);
+    if (n < 0 || (size_t)n >= cap - *len) {
+        *len = cap;
+        return false;
+    }
+    *len += (size_t)n;
+    return true;
+}
+
+/* A decimal integer in 1 .. STUDY_MAX_UNITS filling all of [s, s + n). */
+static bool parse_units(const char *s, size_t n, size_t *out)
+{
+    if (n == 0 || n > 4) {
+        return false;
+    }
+    size_t v = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (s[i] < '0' || s[i] > '9') {
+            return false;
+        }
+        v = 10 * v + (size_t)(s[i] - '0');
+    }
+    if (v < 1 || v > STUDY_MAX_UNITS) {
+        return false;
+    }
+    *out = v;
+    return true;
+}
+
+pmo_status study_apply_overrides(pmopt_config *cfg, const char *text, const char *where,
+                                 pmo_err *err)
+{
+    if (strcmp(text, "none") == 0 || text[0] == '\0') {
+        return PMO_OK;
+    }
+    plant_params p = cfg->plant;
+    size_t file_n_fc = cfg->plant.fc.n_fc;
+    const char *item = text;
+    while (*item != '\0') {
+        const char *end = strchr(item, ',');
+        size_t len = end != NULL ? (size_t)(end - item) : strlen(item);
+        const char *eq = memchr(item, '=', len);
+        size_t v = 0;
+        bool ok = eq != NULL && parse_units(eq + 1, len - (size_t)(eq + 1 - item), &v);
+        size_t klen = eq != NULL ? (size_t)(eq - item) : 0;
+        if (ok && klen == 11 && strncmp(item, "sc_parallel", 11) == 0) {
+            p.sc.n_parallel = v;
+        } else if (ok && klen == 4 && strncmp(item, "n_fc", 4) == 0) {
+            p.fc.n_fc = v;
+            p.dcdc_fc.p_rated_W = cfg->plant.dcdc_fc.p_rated_W * (double)v / (double)file_n_fc;
+        } else {
+            return pmo_fail(err, PMO_ERR_PARSE,
+                            "%s: override '%.*s' does not parse (expected sc_parallel=K or "
+                            "n_fc=N with K, N in 1..%d, comma-separated, or none)",
+                            where, (int)(len > 60 ? 60 : len), item, STUDY_MAX_UNITS);
+        }
+        item += len;
+        if (*item == ',') {
+            ++item;
+            if (*item == '\0') {
+                return pmo_fail(err, PMO_ERR_PARSE,
+                                "%s: overrides '%s' end with a comma (expected another item)",
+                                where, text);
+            }
+        }
+    }
+    pmo_err verr;
+    if (plant_params_validate(&p, &verr) != PMO_OK) {
+        return pmo_fail(err, PMO_ERR_PARSE, "%s: overrides '%s': %s", where, text, verr.msg);
+    }
+    cfg->plant = p;
+    return PMO_OK;
+}
+
+void study_format_overrides(size_t sc_parallel, size_t n_fc, char *buf, size_t n)
+{
+    if (n_fc > 0) {
+        snprintf(buf, n, "sc_parallel=%zu,n_fc=%zu", sc_parallel, n_fc);
+    } else {
+        snprintf(buf, n, "sc_parallel=%zu", sc_parallel);
+    }
+}
+
+pmo_status study_env_init(study_env *env, const pmopt_config *cfg, const char *cycle_path,
+                          pmo_err *err)
+{
+    memset(&env->cyc, 0, sizeof env->cyc);
+    memset(&env->load, 0, sizeof env->load);
+    env->cfg = *cfg;
+    pmo_status st = pmopt_config_load_cycle(&env->cfg, cycle_path, &env->cyc, err);
+    if (st != PMO_OK) {
+        return st;
+    }
+    st = veh_demand_create(&env->cfg.veh, &env->cyc, env->cfg.sim.ts_s, &env->load, err);
+    if (st != PMO_OK) {
+        cycle_free(&env->cyc);
+        return st;
+    }
+    env->setup.plant = &env->cfg.plant;
+    env->setup.load = &env->load;
+    env->setup.alpha = env->cfg.objective.alpha;
+    env->setup.beta = env->cfg.objective.beta;
+    env->trace_every = (size_t)fmax(1.0, floor(0.1 / env->cfg.sim.ts_s + 0.5));
+    return PMO_OK;
+}
+
+void study_env_destroy(study_env *env)
+{
+    if (env == NULL) {
+        return;
+    }
+    veh_demand_free(&env->load);
+    cycle_free(&env->cyc);
+}
+
+typedef struct trace_acc {
+    FILE *fp;         /* NULL: statistics only */
+    size_t every, k;
+    double mean_sc, m2_sc;   /* Welford */
+    double bat_min, bat_max;
+} trace_acc;
+
+static void trace_on_sample(const sim_sample *s, void *user)
+{
+    trace_acc *a = user;
+    ++a->k;
+    double d = s->soc_sc - a->mean_sc;
+    a->mean_sc += d / (double)a->k;
+    a->m2_sc += d * (s->soc_sc - a->mean_sc);
+    a->bat_min = fmin(a->bat_min, s->soc_bat);
+    a->bat_max = fmax(a->bat_max, s->soc_bat);
+    if (a->fp != NULL && (a->k - 1) % a->every == 0) {
+        fprintf(a->fp, "%.3f,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", s->t_s, s->soc_bat,
+                s->soc_sc, s->p_fc_W / PMO_W_PER_KW, s->i_board_A, s->i_fc_A, s->i_bat_A,
+                s->i_sc_A, s->mode);
+    }
+}
+
+pmo_status study_simulate(const study_env *env, const pm_params *pp, const char *trace_path,
+                          study_run *out, pmo_err *err)
+{
+    out->soc_sc_std = NAN;
+    out->soc_bat_range = NAN;
+    trace_acc acc = {NULL, env->trace_every, 0, 0.0, 0.0, INFINITY, -INFINITY};
+    pmo_atomic_file f;
+    if (trace_path != NULL) {
+        pmo_status st = pmo_atomic_open(&f, trace_path, err);
+        if (st != PMO_OK) {
+            return st;
+        }
+        acc.fp = f.fp;
+        fprintf(f.fp, "t_s,soc_bat,soc_sc,p_fc_kW,i_board_A,i_fc_A,i_bat_A,i_sc_A,mode\n");
+    }
+    sim_workspace ws;
+    sim_workspace_init(&ws);
+    pmo_status st = sim_run(&env->setup, pp, SIM_FIDELITY_FAST, &ws, trace_on_sample, &acc,
+                            &out->res, err);
+    sim_workspace_free(&ws);
+    if (st != PMO_OK) {
+        if (trace_path != NULL) {
+            pmo_atomic_abort(&f);
+        }
+        return st;
+    }
+    if (acc.k > 0) {
+        out->soc_sc_std = sqrt(acc.m2_sc / (double)acc.k);
+        out->soc_bat_range = acc.bat_max - acc.bat_min;
+    }
+    if (trace_path != NULL) {
+        return pmo_atomic_commit(&f, err);
+    }
+    return PMO_OK;
+}
+
+pmo_status study_manifest_value(const char *path, const char *key, char *buf, size_t n,
+                                size_t *line, pmo_err *err)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s (expected a run directory "
+                                         "written by pmopt optimize)",
+                        path, strerror(errno));
+    }
+    char text[1024];
+    size_t line_no = 0;
+    bool in_run = false, found = false;
+    size_t klen = strlen(key);
+    while (!found && fgets(text, sizeof text, fp) != NULL) {
+        ++line_no;
+        char *s = text;
+        while (*s == ' ' || *s == '\t') {
+            ++s;
+        }
+        if (*s == '[') {
+            in_run = strncmp(s, "[run]", 5) == 0;
+            continue;
+        }
+        if (!in_run || strncmp(s, key, klen) != 0) {
+            continue;
+        }
+        char *v = s + klen;
+        while (*v == ' ' || *v == '\t') {
+            ++v;
+        }
+        if (*v != '=') {
+            continue;
+        }
+        ++v;
+        while (*v == ' ' || *v == '\t') {
+            ++v;
+        }
+        size_t len = strcspn(v, "\r\n");
+        while (len > 0 && (v[len - 1] == ' ' || v[len - 1] == '\t')) {
+            --len;
+        }
+        snprintf(buf, n, "%.*s", (int)len, v);
+        *line = line_no;
+        found = true;
+    }
+    fclose(fp);
+    if (!found) {
+        return pmo_fail(err, PMO_ERR_PARSE, "%s:0: no %s in [run] (expected a manifest written "
+                                            "by pmopt optimize)",
+                        path, key);
+    }
+    return PMO_OK;
+}
+
+bool study_plot(const char *dir, const char *name, int width, int height, const char *body,
+                FILE *log)
+{
+    size_t cap = 2 * strlen(body) + 512;
+    char *script = malloc(cap);
+    if (script == NULL) {
+        return false;
+    }
+    size_t len = 0;
+    bool ok = study_appendf(script, cap, &len,
+                            "# %s: written by pmopt; re-run with 'gnuplot %s.gp' in this "
+                            "directory\nset datafile separator ','\n"
+                            "set terminal pngcairo size %d,%d\nset output '%s.png'\n%s"
+                            "set terminal svg size %d,%d dynamic enhanced\nset output '%s.svg'\n"
+                            "%sunset output\n",
+                            name, name, width, height, name, body, width, height, name, body);
+    bool made = ok && pmopt_gnuplot(dir, name, script, log);
+    free(script);
+    return made;
+}
