@@ -79,7 +79,8 @@ static pmo_status priority_csv(const char *dir, const study_case *cs, pmo_err *e
                   "soc_sc_std,soc_bat_range\n");
     for (size_t k = 0; k < STUDY_N_CASES; ++k) {
         const sim_result *r = &cs[k].run.res;
-        fprintf(f.fp, "%zu,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", k + 1,
+        /* the rule is quoted: weights=W1,W2 holds a comma (RFC 4180) */
+        fprintf(f.fp, "%zu,\"%s\",%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", k + 1,
                 case_rules[k], cs[k].pick.row, r->j_fc_J / PMO_J_PER_KJ, r->dsoc_bat, r->dsoc_sc,
                 r->penalty, r->e_total_J / PMO_J_PER_KJ, r->soc_bat_min, cs[k].run.soc_sc_std,
                 cs[k].run.soc_bat_range);
