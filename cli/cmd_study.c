@@ -103,9 +103,10 @@ static bool priority_plot(const char *dir)
                       p == 2 ? "set xlabel 'time [s]'\n" : "unset xlabel\n");
         for (size_t k = 0; k < STUDY_N_CASES; ++k) {
             study_appendf(body, sizeof body, &len,
-                          "%s 'trace_case%zu.csv' using 't_s':'%s' with lines lw 1.5 lc rgb "
+                          "%s 'trace_case%zu.csv' using 't_s':'%s' with lines lw %s lc rgb "
                           "'%s' title 'Case %zu (%s)'%s",
                           k == 0 ? "plot" : "    ", k + 1, panels[p][1],
+                          k == 1 ? "4" : "1.5", /* Case 2 wide: visible under Case 3 */
                           k == 0 ? "#1a9850" : (k == 1 ? "#2166ac" : "#d73027"), k + 1,
                           case_rules[k], k + 1 < STUDY_N_CASES ? ", \\\n" : "\n");
         }

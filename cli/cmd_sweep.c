@@ -479,15 +479,16 @@ static void list_values(FILE *fp, const sweep_ctx *sc, const size_t *idx, size_t
     }
 }
 
-/* true when 'which' strictly falls along idx (ascending size). */
-static bool strictly_falls(const sweep_ctx *sc, const size_t *idx, size_t n, bool nonopt)
+/* The first position j of idx from which E_total strictly falls to the end
+ * (0: it falls throughout; n - 1: it never falls). */
+static size_t falls_from(const sweep_ctx *sc, const size_t *idx, size_t n, bool nonopt)
 {
-    bool falls = true;
-    for (size_t j = 1; j < n; ++j) {
-        falls = falls && run_of(&sc->sizes[idx[j]], nonopt)->res.e_total_J <
-                             run_of(&sc->sizes[idx[j - 1]], nonopt)->res.e_total_J;
+    size_t j = n > 0 ? n - 1 : 0;
+    while (j > 0 && run_of(&sc->sizes[idx[j]], nonopt)->res.e_total_J <
+                        run_of(&sc->sizes[idx[j - 1]], nonopt)->res.e_total_J) {
+        --j;
     }
-    return falls;
+    return j;
 }
 
 /* Position (in idx) of the largest soc_sc_std / smallest soc_bat_range. */
@@ -533,19 +534,30 @@ static void findings_group(FILE *fp, const sweep_ctx *sc, size_t fc)
     }
     /* 1: total energy falls as the supercap grows */
     if (n >= 2) {
-        bool falls = strictly_falls(sc, pk, n, false);
+        size_t from = falls_from(sc, pk, n, false);
+        bool falls = from == 0;
         fprintf(fp, "- **Total energy vs size** (paper: falls as the supercap grows): %s for the "
                     "picked sets (%zu sizes): E_total ",
                 falls ? "**holds**" : "**does not hold**", n);
         list_values(fp, sc, pk, n, false, 0, "%.1f");
-        fprintf(fp, " kJ.");
+        if (!falls && from + 1 < n) {
+            fprintf(fp, " kJ, falling only from sc_parallel %zu on.", zs[pk[from]].sc);
+        } else {
+            fprintf(fp, " kJ.");
+        }
     } else {
         fprintf(fp, "- **Total energy vs size**: fewer than two picked sets, no trend.");
     }
-    bool falls_no = strictly_falls(sc, all, n_all, true);
+    size_t from_no = falls_from(sc, all, n_all, true);
     fprintf(fp, " The non-optimal set (every size): E_total ");
     list_values(fp, sc, all, n_all, true, 0, "%.1f");
-    fprintf(fp, " kJ, %s, with unmet load ", falls_no ? "falling" : "not falling throughout");
+    if (from_no == 0) {
+        fprintf(fp, " kJ, falling throughout, with unmet load ");
+    } else if (from_no + 1 < n_all) {
+        fprintf(fp, " kJ, falling from sc_parallel %zu on, with unmet load ", zs[all[from_no]].sc);
+    } else {
+        fprintf(fp, " kJ, not falling, with unmet load ");
+    }
     list_values(fp, sc, all, n_all, true, 4, "%.1f");
     fprintf(fp, " kJ.");
     double resid = 0.0;
