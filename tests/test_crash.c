@@ -28,7 +28,7 @@
  *   convergence_write_0  convergence.csv.tmp.* of generation 0 (no checkpoint)
  *   after_checkpoint_0   checkpoint of generation 0 just renamed into place
  *   checkpoint_write_1   checkpoint.tmp.* while the checkpoint is at generation 0
- *   mid_generation_2     half a generation after checkpoint 1 appeared
+ *   mid_generation_2     half of generation 2's evaluations after checkpoint 1
  *   conv_before_ckpt_2   convergence.csv has generation 2's row, checkpoint at 1
  *   final_resimulation   checkpoint of the last generation, front.csv not yet written
  *   front_write          front.csv.tmp.*
@@ -326,49 +326,6 @@ static const moment moments[] = {
     {"manifest_final", m_manifest_final, 0.0},
 };
 
-/* ---- the reference run ---- */
-
-static char ref_dir[600];
-static double eval_s; /* wall time of generation 2's evaluations in the reference run */
-
-/* The reference run, watched: from checkpoint 1 to the convergence log's
- * temporary of generation 2 is that generation's evaluation phase (for
- * mid_generation_2; the fsync'd writes after it take about as long). */
-static int make_reference(void **state)
-{
-    (void)state;
-    snprintf(ref_dir, sizeof ref_dir, "%s/crash_ref_%ld", build_dir(), (long)getpid());
-    rm_rf(ref_dir);
-    pid_t pid = start_pmopt(ref_dir, false);
-    double t_ckpt1 = NAN, t_conv2 = NAN;
-    int st;
-    while (waitpid(pid, &st, WNOHANG) == 0) {
-        run_state s;
-        snapshot(ref_dir, &s);
-        if (s.ckpt_gen == 1 && s.conv_rows == 2 && isnan(t_ckpt1)) {
-            t_ckpt1 = now_s();
-        }
-        if (s.ckpt_gen == 1 && s.tmp_conv && isnan(t_conv2)) {
-            t_conv2 = now_s();
-        }
-    }
-    int rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    eval_s = t_conv2 - t_ckpt1;
-    if (!(eval_s > 0.0)) {
-        eval_s = 0.004; /* the moments went by unseen: a guess */
-    }
-    printf("reference run: exit %d, evaluations of a generation %.1f ms (wall)\n", rc,
-           1e3 * eval_s);
-    return rc;
-}
-
-static int remove_reference(void **state)
-{
-    (void)state;
-    rm_rf(ref_dir);
-    return 0;
-}
-
 /* ---- the checks ---- */
 
 /* The [run] value of 'key' in a manifest, "" if absent. */
@@ -391,44 +348,99 @@ static void manifest_value(const char *path, const char *key, char *out, size_t 
     fclose(fp);
 }
 
-/* Loads RUN/checkpoint into a run of the same problem as cmd_optimize.c
- * builds (the campaign of CR_CONFIG); returns its generation. */
-static size_t check_checkpoint_loads(const char *path)
-{
-    pmopt_config *cfg = malloc(sizeof *cfg);
-    assert_non_null(cfg);
-    pmo_err err;
-    assert_int_equal(pmopt_config_load(CR_CONFIG, cfg, &err), PMO_OK);
+/* The NSGA-II problem of the campaign of CR_CONFIG, built as cmd_optimize.c
+ * builds it, with a run of CR_POP individuals (no checkpoint, no progress). */
+typedef struct cr_problem {
+    pmopt_config *cfg;
     cycle cyc;
-    assert_int_equal(pmopt_config_load_cycle(cfg, NULL, &cyc, &err), PMO_OK);
     campaign c;
-    assert_int_equal(campaign_create(&c, cfg, &cyc, 1, &err), PMO_OK);
     double lower[PM_N_VEC], upper[PM_N_VEC];
-    for (size_t j = 0; j < c.vars.n_free; ++j) {
-        lower[j] = c.vars.lo[c.vars.free_index[j]];
-        upper[j] = c.vars.hi[c.vars.free_index[j]];
+    nsga2_run *run;
+} cr_problem;
+
+static void cr_problem_create(cr_problem *p)
+{
+    memset(p, 0, sizeof *p);
+    p->cfg = malloc(sizeof *p->cfg);
+    assert_non_null(p->cfg);
+    pmo_err err;
+    assert_int_equal(pmopt_config_load(CR_CONFIG, p->cfg, &err), PMO_OK);
+    assert_int_equal(pmopt_config_load_cycle(p->cfg, NULL, &p->cyc, &err), PMO_OK);
+    assert_int_equal(campaign_create(&p->c, p->cfg, &p->cyc, 1, &err), PMO_OK);
+    const campaign *c = &p->c;
+    for (size_t j = 0; j < c->vars.n_free; ++j) {
+        p->lower[j] = c->vars.lo[c->vars.free_index[j]];
+        p->upper[j] = c->vars.hi[c->vars.free_index[j]];
     }
-    nsga2_problem prob = {c.vars.n_free, c.n_obj, CAMPAIGN_N_CON, lower, upper, campaign_eval, &c,
-                          "pmopt-controller"};
+    nsga2_problem prob = {c->vars.n_free, c->n_obj, CAMPAIGN_N_CON, p->lower, p->upper,
+                          campaign_eval, &p->c, "pmopt-controller"};
     nsga2_settings set;
-    nsga2_settings_default(&set, c.vars.n_free);
+    nsga2_settings_default(&set, c->vars.n_free);
     set.pop_size = CR_POP;
     set.generations = CR_GENERATIONS;
+    set.seed = 11;
     set.n_threads = 1;
-    nsga2_run *run = NULL;
-    assert_int_equal(nsga2_create(&run, &prob, &set, &err), PMO_OK);
-    pmo_status st = nsga2_resume(run, path, &err);
+    assert_int_equal(nsga2_create(&p->run, &prob, &set, &err), PMO_OK);
+}
+
+static void cr_problem_destroy(cr_problem *p)
+{
+    nsga2_destroy(p->run);
+    campaign_destroy(&p->c);
+    cycle_free(&p->cyc);
+    free(p->cfg);
+}
+
+/* Loads RUN/checkpoint (checksum, signature, population size); returns its
+ * generation. */
+static size_t check_checkpoint_loads(const char *path)
+{
+    cr_problem p;
+    cr_problem_create(&p);
+    pmo_err err;
+    pmo_status st = nsga2_resume(p.run, path, &err);
     if (st != PMO_OK) {
         printf("checkpoint does not load: %s\n", err.msg);
     }
     assert_int_equal(st, PMO_OK);
-    size_t g = nsga2_generation(run);
-    assert_int_equal(nsga2_pop_size(run), CR_POP);
-    nsga2_destroy(run);
-    campaign_destroy(&c);
-    cycle_free(&cyc);
-    free(cfg);
+    size_t g = nsga2_generation(p.run);
+    assert_int_equal(nsga2_pop_size(p.run), CR_POP);
+    cr_problem_destroy(&p);
     return g;
+}
+
+/* ---- the reference run ---- */
+
+static char ref_dir[600];
+static double eval_s; /* wall time of one generation's evaluations (CR_POP individuals) */
+
+/* The reference run, and the length of a generation's evaluation phase,
+ * measured here by one nsga2_step of the same problem in this process (in
+ * pmopt the fsync'd writes of the convergence log and the checkpoint follow
+ * it and take longer). */
+static int make_reference(void **state)
+{
+    (void)state;
+    cr_problem p;
+    cr_problem_create(&p);
+    pmo_err err;
+    assert_int_equal(nsga2_init(p.run, NULL, 0, &err), PMO_OK);
+    double t0 = now_s();
+    assert_int_equal(nsga2_step(p.run, &err), PMO_OK);
+    eval_s = now_s() - t0;
+    cr_problem_destroy(&p);
+    snprintf(ref_dir, sizeof ref_dir, "%s/crash_ref_%ld", build_dir(), (long)getpid());
+    rm_rf(ref_dir);
+    int rc = wait_child(start_pmopt(ref_dir, false));
+    printf("reference run: exit %d; evaluations of a generation: %.2f ms\n", rc, 1e3 * eval_s);
+    return rc;
+}
+
+static int remove_reference(void **state)
+{
+    (void)state;
+    rm_rf(ref_dir);
+    return 0;
 }
 
 /* convergence.csv: a header, then rows 0..n-1, each with the header's
@@ -565,9 +577,10 @@ static bool kill_at(const moment *m, const char *dir)
         }
     }
     if (triggered && m->delay_eval > 0.0) {
-        double d_s = m->delay_eval * eval_s;
-        struct timespec ts = {(time_t)d_s, (long)((d_s - floor(d_s)) * 1e9)};
-        nanosleep(&ts, NULL);
+        /* a busy wait: a sleep of a millisecond can take several */
+        double t_until = now_s() + m->delay_eval * eval_s;
+        while (now_s() < t_until) {
+        }
     }
     kill(pid, SIGSTOP);
     int st;
