@@ -38,7 +38,7 @@ BENCHES   := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 PMOPT     := $(BUILD)/pmopt
 
 .SECONDARY:
-.PHONY: all deps test bench run asan clean cross
+.PHONY: all deps test bench run asan valgrind clean cross
 
 all: deps $(PMOPT) $(TESTS) $(BENCHES)
 
@@ -142,6 +142,15 @@ run: all
 
 asan:
 	$(MAKE) test BUILD=build/asan CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
+
+# Short campaigns (pop 4, 1 generation; a failing dynamic plant; a resume
+# with 2 threads) under valgrind memcheck, leaks counted as errors: about
+# half a minute.  Not part of 'make test' (valgrind and ASan exclude each
+# other).  Installs valgrind when it is missing.
+valgrind: $(PMOPT)
+	@command -v valgrind >/dev/null 2>&1 || { echo "valgrind: installing (apt-get)"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; }
+	@sh tests/valgrind_campaign.sh $(PMOPT) $(BUILD)/valgrind
 
 clean:
 	rm -rf build
