@@ -349,5 +349,10 @@ int pmopt_cmd_study(int argc, char **argv)
     if (run_dir == NULL) {
         return pmopt_cli_usage_error("study", "missing RUN");
     }
+    if (strlen(run_dir) > STUDY_PATH_LEN - 100 ||
+        (out_dir != NULL && strlen(out_dir) > STUDY_PATH_LEN - 100)) {
+        return pmopt_cli_usage_error("study", "RUN or --out DIR is longer than %d characters",
+                                     STUDY_PATH_LEN - 100);
+    }
     return study_priority(run_dir, out_dir);
 }

@@ -597,10 +597,19 @@ static void findings_group(FILE *fp, const sweep_ctx *sc, size_t fc)
                     (z->opt.res.e_total_J - z->nonopt.res.e_total_J) / PMO_J_PER_KJ);
         }
         fprintf(fp, ".");
-        if (below < n) {
-            fprintf(fp, " The campaign minimises J_FC and the SoC penalty, not E_total; a "
-                        "picked set that moves more energy through the battery and supercap "
-                        "converters has the larger converter losses above.");
+        for (size_t j = 0; j < n; ++j) {
+            const sweep_size *z = &zs[pk[j]];
+            if (z->opt.res.e_total_J < z->nonopt.res.e_total_J) {
+                continue;
+            }
+            double d_unmet_kJ = (z->nonopt.res.e_unmet_J - z->opt.res.e_unmet_J) / PMO_J_PER_KJ;
+            double d_loss_kJ =
+                (z->opt.res.e_loss_dcdc_J - z->nonopt.res.e_loss_dcdc_J) / PMO_J_PER_KJ;
+            fprintf(fp, " At sc_parallel %zu the picked set %s: the non-optimal set leaves "
+                        "%.1f kJ more of the load unmet (energy E_total does not count), and "
+                        "the picked set's converter losses are %+.1f kJ against it; the "
+                        "campaign minimises J_FC and the SoC penalty, not E_total.",
+                    z->sc, "uses more", d_unmet_kJ, d_loss_kJ);
         }
         fprintf(fp, "\n");
     }
@@ -919,6 +928,10 @@ int pmopt_cmd_sweep(int argc, char **argv)
     }
     if (sc.out_dir == NULL) {
         return pmopt_cli_usage_error("sweep", "missing --out DIR");
+    }
+    if (strlen(sc.out_dir) > SWEEP_PATH_LEN - 100) {
+        return pmopt_cli_usage_error("sweep", "--out DIR is longer than %d characters",
+                                     SWEEP_PATH_LEN - 100);
     }
     pmo_err err;
     pmo_err_clear(&err);
