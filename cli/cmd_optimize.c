@@ -663,10 +663,12 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
             f2_hi = fmax(f2_hi, rows[r].f[1]);
         }
         double dev = 0.0;
+        size_t n_dyn = 0;
         for (size_t j = 0; j < n_which; ++j) {
             const front_row *r = &rows[which[j]];
             if (isfinite(r->dyn[0])) {
                 dev = fmax(dev, fabs(r->dyn[0] - r->f[0]) / fabs(r->f[0]));
+                ++n_dyn;
             }
         }
         double hv0 = log->n > 0 ? log->rows[0].hv : NAN;
@@ -674,10 +676,20 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
         fprintf(f.fp,
                 "The front trades %s from %.6g to %.6g against a penalty from %.4g to %.4g: "
                 "less fuel-cell energy is paid for with larger SoC deviations, as in the paper's "
-                "fig 22. The hypervolume grew from %.6g (generation 0) to %.6g. Re-simulated "
-                "with the dynamic fidelity, the chosen rows' %s differ from the search model by "
-                "at most %.3g %%.\n",
-                f1n, f1_lo, f1_hi, f2_lo, f2_hi, hv0, hv1, f1n, 100.0 * dev);
+                "fig 22. The hypervolume grew from %.6g (generation 0) to %.6g. ",
+                f1n, f1_lo, f1_hi, f2_lo, f2_hi, hv0, hv1);
+        if (n_dyn > 0) {
+            fprintf(f.fp, "Re-simulated with the dynamic fidelity, the chosen rows' %s differ "
+                          "from the search model by at most %.3g %%.\n",
+                    f1n, 100.0 * dev);
+        } else if (ri->dyn_runs > 0) {
+            fprintf(f.fp, "Every dynamic re-simulation failed (%zu of %zu): the dyn columns are "
+                          "nan.\n",
+                    ri->dyn_failures, ri->dyn_runs);
+        } else {
+            fprintf(f.fp, "No row was re-simulated with the dynamic fidelity (the run is %s).\n",
+                    ri->status);
+        }
     }
     return pmo_atomic_commit(&f, err);
 }

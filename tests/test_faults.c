@@ -146,6 +146,11 @@ static void dynamic_solver_failure_completes(void **state)
     assert_int_equal(manifest_num(dir, "evaluations"), 16);
     assert_int_equal(manifest_num(dir, "dyn_runs"), (long)rows);
     assert_int_equal(manifest_num(dir, "dyn_failures"), (long)rows);
+    char report[700];
+    snprintf(report, sizeof report, "%s/report.md", dir);
+    assert_int_equal(sh("grep -q 'Every dynamic re-simulation failed (%zu of %zu)' %s", rows, rows,
+                        report),
+                     0);
     printf("max_steps fixture: %zu front rows, %zu failed dynamic re-simulations counted\n", rows,
            rows);
     sh("rm -rf %s", dir);
