@@ -627,6 +627,14 @@ static void findings_group(FILE *fp, const sweep_ctx *sc, size_t fc)
                 m == 0 ? "**holds**" : "**does not hold**", zs[pk[0]].sc);
         list_values(fp, sc, pk, n, false, 1, "%.4f");
         fprintf(fp, " (largest at sc_parallel %zu)", zs[pk[m]].sc);
+        if (m != 0) {
+            fprintf(fp, ". Why: a set is feasible only if SoC_sc stays in its window at every "
+                        "sample, so at a small bank the search keeps the sets that use the bank "
+                        "little (least SoC_sc of the picked sets ");
+            list_values(fp, sc, pk, n, false, 6, "%.3f");
+            fprintf(fp, "); the non-optimal set, which does not adapt to the size, shows the "
+                        "size effect itself");
+        }
     }
     fprintf(fp, ".\n");
     /* 4: the largest size keeps the battery nearly constant */
