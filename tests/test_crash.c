@@ -23,6 +23,11 @@
  * at the manifest's generation, a parsable front.csv, one convergence row per
  * generation done; the resume then gives the reference bytes.
  *
+ * Also: a kill before manifest.ini exists (config.ini copied) leaves a
+ * directory that --resume refuses with exit 2 and a new start completes; a
+ * resumed run killed again (while writing front.csv) resumes to the
+ * reference too.
+ *
  * Moments (generation g = the checkpoint's 'counters' generation):
  *   initial_population   manifest.ini written, no checkpoint nor convergence log
  *   convergence_write_0  convergence.csv.tmp.* of generation 0 (no checkpoint)
@@ -183,7 +188,7 @@ static void run_file(char *buf, size_t n, const char *dir, const char *name)
 /* ---- what RUN/ holds at one instant ---- */
 
 typedef struct run_state {
-    bool manifest, front, conv, ckpt;
+    bool config, manifest, front, conv, ckpt;
     bool tmp_ckpt, tmp_conv, tmp_front, tmp_manifest, tmp_other;
     long ckpt_gen;  /* generation in the checkpoint's counters line, -1 if none */
     long conv_rows; /* data rows of convergence.csv, -1 if none */
@@ -244,6 +249,8 @@ static void snapshot(const char *dir, run_state *s)
                          : strncmp(n, "manifest.ini.tmp.", 17) == 0    ? &s->tmp_manifest
                                                                       : &s->tmp_other;
             *flag = true;
+        } else if (strcmp(n, "config.ini") == 0) {
+            s->config = true;
         } else if (strcmp(n, "manifest.ini") == 0) {
             s->manifest = true;
         } else if (strcmp(n, "front.csv") == 0) {
@@ -270,6 +277,10 @@ static void snapshot(const char *dir, run_state *s)
 
 typedef bool (*moment_fn)(const run_state *s);
 
+static bool m_before_manifest(const run_state *s)
+{
+    return s->config && !s->manifest;
+}
 static bool m_initial_population(const run_state *s)
 {
     return s->manifest && !s->ckpt && !s->tmp_ckpt && !s->conv && !s->tmp_conv;
@@ -558,10 +569,12 @@ static void check_resume_matches(const char *dir)
 
 /* Runs until moment 'm' is observed and frozen, then kills.  Returns true
  * if the moment was hit (false: the run passed it or ended first). */
-static bool kill_at(const moment *m, const char *dir)
+static bool kill_at(const moment *m, const char *dir, bool resume)
 {
-    rm_rf(dir);
-    pid_t pid = start_pmopt(dir, false);
+    if (!resume) {
+        rm_rf(dir);
+    }
+    pid_t pid = start_pmopt(dir, resume);
     run_state s;
     double t_end = now_s() + 120.0;
     bool triggered = false;
@@ -609,7 +622,7 @@ static void sigkill_at_every_moment(void **state)
         bool hit = false;
         while (!hit && tries < CR_MAX_TRIES) {
             ++tries;
-            hit = kill_at(m, dir);
+            hit = kill_at(m, dir, false);
         }
         printf("%-20s %s after %d run(s)", m->name, hit ? "killed" : "NOT HIT", tries);
         if (hit) {
@@ -733,10 +746,66 @@ static void sigint_in_initial_population(void **state)
     rm_rf(dir);
 }
 
+/* Killed after config.ini was copied, before manifest.ini: nothing was
+ * run, --resume refuses (exit 2, RUN unchanged) and a new start into the
+ * same directory gives the reference. */
+static void sigkill_before_manifest(void **state)
+{
+    (void)state;
+    char dir[700];
+    snprintf(dir, sizeof dir, "%s/crash_nomanifest_%ld", build_dir(), (long)getpid());
+    static const moment m = {"before_manifest", m_before_manifest, 0.0};
+    int tries = 0;
+    bool hit = false;
+    while (!hit && tries < CR_MAX_TRIES) {
+        ++tries;
+        hit = kill_at(&m, dir, false);
+    }
+    printf("before_manifest      killed after %d run(s)\n", tries);
+    assert_true(hit);
+    check_run_complete(dir);
+    assert_int_equal(wait_child(start_pmopt(dir, true)), 2);
+    run_state s;
+    snapshot(dir, &s);
+    assert_true(s.config && !s.manifest && !s.ckpt && !s.conv && !s.front);
+    assert_int_equal(wait_child(start_pmopt(dir, false)), 0);
+    char a[1200], b[1200];
+    run_file(a, sizeof a, ref_dir, "front.csv");
+    run_file(b, sizeof b, dir, "front.csv");
+    assert_true(same_file(a, b));
+    rm_rf(dir);
+}
+
+/* A resumed run killed again (while it writes front.csv), then resumed. */
+static void sigkill_twice(void **state)
+{
+    (void)state;
+    char dir[700];
+    snprintf(dir, sizeof dir, "%s/crash_twice_%ld", build_dir(), (long)getpid());
+    static const moment first = {"after_checkpoint_0", m_after_checkpoint_0, 0.0};
+    static const moment second = {"front_write", m_front_write, 0.0};
+    int tries = 0;
+    bool hit = false;
+    while (!hit && tries < CR_MAX_TRIES) {
+        ++tries;
+        if (kill_at(&first, dir, false)) {
+            check_run_complete(dir);
+            hit = kill_at(&second, dir, true);
+        }
+    }
+    printf("killed at after_checkpoint_0, its resume killed at front_write (%d run(s))\n", tries);
+    assert_true(hit);
+    check_run_complete(dir);
+    check_resume_matches(dir);
+    rm_rf(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sigkill_at_every_moment),
+        cmocka_unit_test(sigkill_before_manifest),
+        cmocka_unit_test(sigkill_twice),
         cmocka_unit_test(sigint_stops_cleanly),
         cmocka_unit_test(sigterm_stops_cleanly),
         cmocka_unit_test(sigint_in_initial_population),
