@@ -256,6 +256,7 @@ static pmo_status conv_load(const char *path, size_t g, conv_log *log, const cam
 typedef struct run_info {
     const pmopt_config *cfg;
     const char *overrides;
+    const char *cycle;   /* --cycle path, or NULL for the config's [cycle] */
     size_t pop, generations, threads, evaluations, failures, generation;
     size_t dyn_runs, dyn_failures; /* dynamic re-simulations of front rows, failed ones */
     uint64_t seed;
@@ -278,11 +279,12 @@ static pmo_status manifest_write(const char *path, const run_info *ri, pmo_err *
             "generations = %zu\ngeneration = %zu\nthreads = %zu\nevaluations = %zu\n"
             "failures = %zu\ndyn_runs = %zu\ndyn_failures = %zu\nwall_s = %.3f\nstatus = %s\n"
             "f1 = %s\nn_obj = %zu\n"
-            "n_free_vars = %zu\noverrides = %s\nhv_ref = %.17g, %.17g",
+            "n_free_vars = %zu\noverrides = %s\ncycle = %s\nhv_ref = %.17g, %.17g",
             ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
             ri->generations, ri->generation, ri->threads, ri->evaluations, ri->failures,
-            ri->dyn_runs, ri->dyn_failures, ri->wall_s, ri->status, campaign_obj_name(c, 0), c->n_obj, c->vars.n_free,
-            ri->overrides[0] != '\0' ? ri->overrides : "none", c->hv_ref[0], c->hv_ref[1]);
+            ri->dyn_runs, ri->dyn_failures, ri->wall_s, ri->status, campaign_obj_name(c, 0),
+            c->n_obj, c->vars.n_free, ri->overrides[0] != '\0' ? ri->overrides : "none",
+            ri->cycle != NULL ? ri->cycle : "config", c->hv_ref[0], c->hv_ref[1]);
     if (c->n_obj > 2) {
         fprintf(f.fp, ", %.17g", c->hv_ref[2]);
     }
@@ -832,7 +834,7 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
     pc.quiet = quiet;
     pc.tty = isatty(STDERR_FILENO) != 0;
     pc.t0_s = now_s();
-    run_info ri = {cfg, overrides, o->pop, o->generations, n_threads, 0, 0, 0, 0, 0,
+    run_info ri = {cfg, overrides, cycle_path, o->pop, o->generations, n_threads, 0, 0, 0, 0, 0,
                    (uint64_t)o->seed, 0.0, "running", &c};
 
     struct sigaction sa;
