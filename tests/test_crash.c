@@ -12,10 +12,12 @@
  * (the counts of tries are printed).  After every kill:
  *   - every non-temporary file of RUN/ is complete: the checkpoint loads
  *     with nsga2_resume (checksum, signature, population), front.csv parses
- *     (front_io.h), manifest.ini parses (pick.h's reader, status 'running'),
+ *     (front_io.h), manifest.ini parses (pick.h's reader; status running,
+ *     or interrupted / complete where a finished run was killed),
  *     convergence.csv has one complete row per generation 0..n-1 with the
  *     header's number of fields, config.ini equals the config byte for byte;
- *   - 'pmopt optimize ... --resume' exits 0, leaves no temporary, and its
+ *   - 'pmopt optimize ... --resume' (which starts generation 0 again when
+ *     there is no checkpoint yet) exits 0, leaves no temporary, and its
  *     front.csv and convergence.csv equal the reference byte for byte, with
  *     the same evaluation and failure counts in manifest.ini.
  * SIGINT and SIGTERM (sent during a generation) stop the run after that
