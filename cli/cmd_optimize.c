@@ -770,16 +770,18 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
         snprintf(hash, sizeof hash, "%016" PRIx64, cfg->content_hash);
         if (strcmp(hash, mc.config_hash) != 0) {
             fprintf(stderr,
-                    "%s:1: config_hash %s differs from %s's %s (expected the config the run was "
-                    "started with, e.g. %s/config.ini)\n",
-                    manifest_path, mc.config_hash, config_path, hash, out_dir);
+                    "%s:%zu: config_hash %s differs from %s's %s (expected the config the run "
+                    "was started with, e.g. %s/config.ini)\n",
+                    manifest_path, cfg_find_line_in_file(manifest_path, "run", "config_hash"),
+                    mc.config_hash, config_path, hash, out_dir);
             goto done;
         }
         const char *ov = overrides[0] != '\0' ? overrides : "none";
         if (mc.overrides[0] != '\0' && strcmp(ov, mc.overrides) != 0) {
-            fprintf(stderr, "%s:1: overrides %s differ from this run's %s (expected the same "
-                            "campaign)\n",
-                    manifest_path, mc.overrides, ov);
+            fprintf(stderr, "%s:%zu: overrides %s differ from this run's %s (expected the "
+                            "same campaign)\n",
+                    manifest_path, cfg_find_line_in_file(manifest_path, "run", "overrides"),
+                    mc.overrides, ov);
             goto done;
         }
         /* the run's own budget, unless the command line extends it */

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cfg.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "config.h"
@@ -130,9 +131,11 @@ int pmopt_cmd_simulate(int argc, char **argv)
         }
     }
     if (!(fabs(pf.params.ts_s - cfg.sim.ts_s) <= 1e-12)) {
-        fprintf(stderr, "%s: [settings] ts_s = %g differs from the config's [sim] ts_s = %g "
+        /* only a parameter file can set a ts_s other than the config's */
+        fprintf(stderr, "%s:%zu: [settings] ts_s = %g differs from the config's [sim] ts_s = %g "
                         "(expected the same sample time)\n",
-                params_path != NULL ? params_path : config_path, pf.params.ts_s, cfg.sim.ts_s);
+                params_path, cfg_find_line_in_file(params_path, "settings", "ts_s"),
+                pf.params.ts_s, cfg.sim.ts_s);
         return PMOPT_EXIT_INPUT;
     }
     cycle cyc;

@@ -54,6 +54,14 @@ pmo_status pmopt_front_parse(const char *text, size_t len, const char *name, pmo
     memset(fr->names, 0, sizeof fr->names);
     fr->n_rows = fr->n_cols = 0;
     fr->values = NULL;
+    const char *nul = memchr(text, '\0', len);
+    if (nul != NULL) {
+        size_t at_line = 1;
+        for (const char *p = text; p < nul; ++p) {
+            at_line += *p == '\n';
+        }
+        return pmo_fail(err, PMO_ERR_PARSE, "%s:%zu: NUL byte (expected text)", name, at_line);
+    }
     size_t pos = 0, line_no = 1;
     const char *line;
     size_t n;

@@ -15,10 +15,10 @@
  *     file, keep.h; the paths, sizes, modification times and contents of
  *     everything under '@', tests/data and configs are compared before and
  *     after the run.
- * The cases of known_defects() are known, reported defects of the program:
- * when only their FILE:LINE prefix is wrong they print a KNOWN DEFECT note
- * instead of failing (and DEFECT FIXED once they pass; then move them to
- * their group), so that the suite states them without stopping 'make test'.
+ * The cases of fixed_defects() were found by this suite (a wrong or missing
+ * line number) and are asserted like the others since their fix.  run_case's
+ * 'defect' flag lets a newly reported case print a KNOWN DEFECT note instead
+ * of failing until it is fixed.
  * A command that answers "not built yet" (a subcommand still under
  * construction) makes its cases print a SKIP note instead of failing.
  * Cases already covered by test_cli_demand.c, test_params_io.c,
@@ -457,28 +457,24 @@ static void broken_command_lines(void **state)
     RUN_CASES(cases);
 }
 
-/* ---- known defects (reported; see the file comment) ---- */
+/* ---- once known defects, fixed: asserted like every other case ---- */
 
-static void known_defects(void **state)
+static void fixed_defects(void **state)
 {
     (void)state;
-    /* cli/cmd_simulate.c prints "FILE: [settings] ts_s ..." without the line
+    /* cli/cmd_simulate.c printed "FILE: [settings] ts_s ..." without the line
      * of ts_s (146 here: the file's [settings] ts_s = 0.01, cfg_small.ini's
      * [sim] ts_s = 0.05) */
     static const bad_case cases[] = {
         {"simulate tests/data/cfg_small.ini --params tests/data/bad_params_ts_mismatch.ini "
          "--out @/sim",
          "tests/data/bad_params_ts_mismatch.ini", 146, "differs from the config"},
-        /* cli/cmd_optimize.c (manifest_read_check) reports a config_hash
+        /* cli/cmd_optimize.c (manifest_read_check) reported a config_hash
          * mismatch at line 1; the key is on line 5 of the manifest */
         {"optimize tests/data/cfg_small.ini " G "--out tests/data/bad_run_base --resume",
          "tests/data/bad_run_base/manifest.ini", 5, "differs from"},
     };
-    g_suite.n_failed = 0;
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-        run_case(&cases[i], true);
-    }
-    assert_int_equal(g_suite.n_failed, 0);
+    RUN_CASES(cases);
 }
 
 static void summary(void **state)
@@ -524,7 +520,7 @@ int main(void)
         cmocka_unit_test(broken_run_directories),
         cmocka_unit_test(broken_campaign_inputs),
         cmocka_unit_test(broken_command_lines),
-        cmocka_unit_test(known_defects),
+        cmocka_unit_test(fixed_defects),
         cmocka_unit_test(summary),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "campaign.h"
+#include "front_io.h"
 
 static size_t field_index(const char *name)
 {
@@ -159,6 +160,22 @@ static void run_directory_rules(void **state)
     assert_int_equal(run_status(cmd), 0);
 }
 
+static void front_reader_rejects_nul_bytes(void **state)
+{
+    (void)state;
+    static const char text[] = "row,f1_j_fc_kJ\n0,11\0garbage\n";
+    pmopt_front fr;
+    pmo_err err;
+    assert_int_equal(pmopt_front_parse(text, sizeof text - 1, "front.csv", &fr, &err),
+                     PMO_ERR_PARSE);
+    assert_string_equal(err.msg, "front.csv:2: NUL byte (expected text)");
+    static const char ok[] = "row,f1_j_fc_kJ\n0,11\n1,nan\n";
+    assert_int_equal(pmopt_front_parse(ok, sizeof ok - 1, "front.csv", &fr, &err), PMO_OK);
+    assert_int_equal(fr.n_rows, 2);
+    assert_true(pmopt_front_at(&fr, 0, 1) == 11.0 && isnan(pmopt_front_at(&fr, 1, 1)));
+    pmopt_front_free(&fr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -166,6 +183,7 @@ int main(void)
         cmocka_unit_test(inverted_bounds_name_their_line),
         cmocka_unit_test(objectives_and_constraints),
         cmocka_unit_test(run_directory_rules),
+        cmocka_unit_test(front_reader_rejects_nul_bytes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

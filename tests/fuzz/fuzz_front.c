@@ -12,11 +12,10 @@
  *     that name) and every value is readable (ASan checks the table's
  *     size) and finite or NaN.
  *
- * Known (reported, not fixed here: front_io.c is not ours): the reader does
- * not reject NUL bytes, so a header "row,\0..." gives an empty column name
- * and a field "1\0x" reads as 1.  The name check therefore applies only to
- * inputs without a NUL byte; tests/fuzz/corpus/front/nul_header.csv keeps
- * the input that showed it.
+ * Found by this target and fixed: the reader accepted NUL bytes (a header
+ * "row,\0..." gave an empty column name, a field "1\0x" read as 1); it now
+ * rejects any input with a NUL byte, which is checked below.
+ * tests/fuzz/corpus/front/nul_header.csv keeps the input that showed it.
  */
 #define _POSIX_C_SOURCE 200809L /* getpid, stat: the scratch file of fuzz_util.h */
 #include <math.h>
@@ -39,6 +38,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     pmo_err_clear(&err);
     bool has_nul = size > 0 && memchr(data, '\0', size) != NULL;
     pmo_status st = pmopt_front_parse((const char *)data, size, "fuzz.csv", fr, &err);
+    if (st == PMO_OK && has_nul) {
+        fuzz_fail("input with a NUL byte accepted", NULL);
+    }
     if (st == PMO_OK) {
         if (fr->n_cols < 1 || fr->n_cols > PMOPT_FRONT_MAX_COLS ||
             strcmp(fr->names[0], "row") != 0) {
@@ -48,7 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (memchr(fr->names[c], '\0', PMOPT_FRONT_NAME_LEN) == NULL) {
                 fuzz_fail("unterminated column name", NULL);
             }
-            if (fr->names[c][0] == '\0' && !has_nul) {
+            if (fr->names[c][0] == '\0') {
                 fuzz_fail("empty column name accepted", NULL);
             }
             long found = pmopt_front_col(fr, fr->names[c]);
