@@ -10,6 +10,7 @@
  *   RUN/front.csv        the feasible non-dominated rows (front_io.h layout)
  *   RUN/convergence.csv  one row per generation
  *   RUN/front.png, RUN/convergence.png and their gnuplot scripts
+ *   RUN/lock             locked while a pmopt works on RUN (run_lock)
  * Every file is written to a temporary name and renamed.  SIGINT/SIGTERM stop
  * after the current generation with a consistent checkpoint and front.  A
  * resume of a run killed before its first checkpoint starts it again.
@@ -17,6 +18,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
 #include <omp.h>
@@ -107,6 +109,40 @@ static void remove_stale_temporaries(const char *dir)
         }
     }
     closedir(d);
+}
+
+/* One campaign per run directory: RUN/lock is locked (fcntl, whole file)
+ * for the lifetime of the process; the kernel releases the lock when the
+ * process ends, SIGKILL included.  Without it, a --resume started while the
+ * run is still alive would delete that run's temporaries and both would
+ * write the same files.  '*fd_out' keeps the lock until it is closed. */
+static pmo_status run_lock(const char *dir, int *fd_out, pmo_err *err)
+{
+    char path[1200];
+    run_path(path, sizeof path, dir, "lock");
+    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: cannot open: %s", path, strerror(errno));
+    }
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        long holder = -1;
+        memset(&fl, 0, sizeof fl);
+        fl.l_type = F_WRLCK;
+        fl.l_whence = SEEK_SET;
+        if (fcntl(fd, F_GETLK, &fl) == 0 && fl.l_type != F_UNLCK) {
+            holder = (long)fl.l_pid;
+        }
+        close(fd);
+        return pmo_fail(err, PMO_ERR_IO, "%s:0: the run is in use by pmopt process %ld (expected "
+                                         "it to have ended: wait for it, or stop it first)",
+                        path, holder);
+    }
+    *fd_out = fd;
+    return PMO_OK;
 }
 
 /* ---- convergence.csv: one row per generation, computed from the population ---- */
@@ -725,6 +761,7 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
     pmopt_front *table = NULL;
     cycle cyc = {0};
     bool have_cycle = false, have_campaign = false;
+    int lock_fd = -1;
 
     if (rq->config != NULL) {
         *cfg = *rq->config;
@@ -806,7 +843,7 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
         goto done;
     }
     have_campaign = true;
-    if (pmo_mkdir(out_dir, &err) != PMO_OK) {
+    if (pmo_mkdir(out_dir, &err) != PMO_OK || run_lock(out_dir, &lock_fd, &err) != PMO_OK) {
         pmopt_cli_input_error(&err);
         goto done;
     }
@@ -1023,6 +1060,9 @@ int pmopt_optimize_run(const pmopt_optimize_request *rq, pmopt_optimize_summary 
         rc = PMOPT_EXIT_OK;
     }
 done:
+    if (lock_fd >= 0) {
+        close(lock_fd);
+    }
     nsga2_destroy(run);
     free(rows);
     free(table_values);

@@ -28,7 +28,8 @@
  * Also: a kill before manifest.ini exists (config.ini copied) leaves a
  * directory that --resume refuses with exit 2 and a new start completes; a
  * resumed run killed again (while writing front.csv) resumes to the
- * reference too.
+ * reference too; a --resume while the run is still alive (RUN/lock) exits 2
+ * and changes nothing.
  *
  * Moments (generation g = the checkpoint's 'counters' generation):
  *   initial_population   manifest.ini written, no checkpoint nor convergence log
@@ -802,12 +803,50 @@ static void sigkill_twice(void **state)
     rm_rf(dir);
 }
 
+/* A --resume while the run is alive (frozen here) is refused with exit 2
+ * and changes nothing; the run then completes to the reference. */
+static void resume_of_live_run_refused(void **state)
+{
+    (void)state;
+    char dir[700];
+    snprintf(dir, sizeof dir, "%s/crash_live_%ld", build_dir(), (long)getpid());
+    rm_rf(dir);
+    pid_t pid = start_pmopt(dir, false);
+    run_state s;
+    double t_end = now_s() + 120.0;
+    do {
+        snapshot(dir, &s);
+    } while (s.ckpt_gen < 0 && now_s() < t_end);
+    kill(pid, SIGSTOP);
+    int st;
+    assert_int_equal(waitpid(pid, &st, WUNTRACED), pid);
+    assert_true(WIFSTOPPED(st));
+    char copy[720];
+    snprintf(copy, sizeof copy, "%s.before", dir);
+    char cmd[2600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && cp -a '%s' '%s'", copy, dir, copy);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(wait_child(start_pmopt(dir, true)), 2);
+    snprintf(cmd, sizeof cmd, "diff -r '%s' '%s' > /dev/null", copy, dir);
+    assert_int_equal(system(cmd), 0); /* not a byte changed, no file added or removed */
+    kill(pid, SIGCONT);
+    assert_int_equal(wait_child(pid), 0);
+    char a[1200], b[1200];
+    run_file(a, sizeof a, ref_dir, "front.csv");
+    run_file(b, sizeof b, dir, "front.csv");
+    assert_true(same_file(a, b));
+    printf("resume of a live run: exit 2, run directory unchanged, the run completed\n");
+    rm_rf(copy);
+    rm_rf(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sigkill_at_every_moment),
         cmocka_unit_test(sigkill_before_manifest),
         cmocka_unit_test(sigkill_twice),
+        cmocka_unit_test(resume_of_live_run_refused),
         cmocka_unit_test(sigint_stops_cleanly),
         cmocka_unit_test(sigterm_stops_cleanly),
         cmocka_unit_test(sigint_in_initial_population),
