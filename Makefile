@@ -79,7 +79,11 @@ $(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
 
 # Every test executable runs from the repository root with PMOPT pointing at
 # the program; a failing test stops the run with a non-zero status.
-test: all cross
+# The fuzz targets' smoke run (a few seconds each, tests/fuzz/fuzz.mk) is part
+# of 'make test'; 'make asan' runs the suite again without it (the fuzzers
+# are built with the sanitizers already).
+FUZZ_SMOKE ?= fuzz-smoke
+test: all cross $(FUZZ_SMOKE)
 	@pass=0; fail=0; failed=""; for t in $(TESTS); do \
 	  echo "== $$t"; \
 	  if PMOPT=$(abspath $(PMOPT)) BUILD=$(BUILD) PMOPT_CFLAGS="$(CFLAGS)" $$t; then pass=$$((pass+1)); \
@@ -141,7 +145,7 @@ run: all
 	@grep -E '^(j_fc_kJ|dsoc_bat|dsoc_sc|penalty|unmet_kJ)=' $(RUN_DIR)/knee_closed_loop.txt
 
 asan:
-	$(MAKE) test BUILD=build/asan CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
+	$(MAKE) test BUILD=build/asan FUZZ_SMOKE= CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
 
 # Short campaigns (pop 4, 1 generation; a failing dynamic plant; a resume
 # with 2 threads) under valgrind memcheck, leaks counted as errors: about
