@@ -244,6 +244,7 @@ double bat_voltage_V(const bat_params *p, const bat_state *s, double i_A)
 void bat_stepper_init(const bat_params *p, double dt_s, bat_stepper *stp)
 {
     stp->dt_s = dt_s;
+    stp->dsoc_per_A = dt_s / p->capacity_As;
     rc_branch_init(&stp->ts, p->r_ts_Ohm * p->c_ts_F, dt_s);
     rc_branch_init(&stp->tl, p->r_tl_Ohm * p->c_tl_F, dt_s);
 }
@@ -251,7 +252,7 @@ void bat_stepper_init(const bat_params *p, double dt_s, bat_stepper *stp)
 void bat_step_with(const bat_params *p, const bat_stepper *stp, bat_state *s, double i_A)
 {
     /* Steady RC voltages under i_A are -i R (eq 6 with d/dt = 0). */
-    s->soc -= i_A * stp->dt_s / p->capacity_As;
+    s->soc -= i_A * stp->dsoc_per_A;
     s->u_ts_V = rc_branch_step(&stp->ts, s->u_ts_V, -i_A * p->r_ts_Ohm);
     s->u_tl_V = rc_branch_step(&stp->tl, s->u_tl_V, -i_A * p->r_tl_Ohm);
 }

@@ -76,6 +76,7 @@ void bat_step_exact(const bat_params *p, bat_state *s, double i_A, double dt_s);
  * one per call. */
 typedef struct bat_stepper {
     double dt_s;
+    double dsoc_per_A;  /* dt_s / capacity_As: soc change per ampere over the step */
     rc_branch ts; /* short transient network */
     rc_branch tl; /* long transient network */
 } bat_stepper;

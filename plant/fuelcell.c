@@ -170,16 +170,32 @@ pmo_status fc_params_validate(const fc_params *p, pmo_err *err)
     return PMO_OK;
 }
 
+/* The operating point at current 'i' (already clamped), the two table
+ * lookups given as values. */
+static void fc_fill(const fc_params *p, double i, double v_module_V, fc_output *out,
+                    size_t *seg_eta)
+{
+    double n = (double)p->n_fc;
+    out->i_A = i;
+    out->u_V = n * v_module_V;
+    out->p_W = out->u_V * i;
+    double f = out->p_W / (n * p->p_rated_W);
+    out->eta_frac = seg_eta != NULL ? lut1d_eval_hint(&p->eta_of_p_frac, f, seg_eta)
+                                    : lut1d_eval(&p->eta_of_p_frac, f, NULL);
+    out->p_h2_W = out->p_W / out->eta_frac;
+    out->mdot_h2_kgps = out->p_h2_W / PMO_H2_LHV_JPKG;
+}
+
 void fc_eval(const fc_params *p, double i_A, fc_output *out)
 {
     double i = fmin(fmax(i_A, 0.0), p->i_max_A); /* fmax maps NaN to 0 */
-    double n = (double)p->n_fc;
-    out->i_A = i;
-    out->u_V = n * lut1d_eval(&p->v_V_of_i_A, i, NULL);
-    out->p_W = out->u_V * i;
-    out->eta_frac = lut1d_eval(&p->eta_of_p_frac, out->p_W / (n * p->p_rated_W), NULL);
-    out->p_h2_W = out->p_W / out->eta_frac;
-    out->mdot_h2_kgps = out->p_h2_W / PMO_H2_LHV_JPKG;
+    fc_fill(p, i, lut1d_eval(&p->v_V_of_i_A, i, NULL), out, NULL);
+}
+
+void fc_eval_hint(const fc_params *p, double i_A, fc_output *out, size_t seg[2])
+{
+    double i = fmin(fmax(i_A, 0.0), p->i_max_A);
+    fc_fill(p, i, lut1d_eval_hint(&p->v_V_of_i_A, i, &seg[0]), out, &seg[1]);
 }
 
 double fc_power_max_W(const fc_params *p)

@@ -36,6 +36,9 @@ void fc_params_default(fc_params *p);
 pmo_status fc_params_validate(const fc_params *p, pmo_err *err);
 /* Operating point at current i_A. */
 void fc_eval(const fc_params *p, double i_A, fc_output *out);
+/* fc_eval (same result) with caller-kept LUT segment hints: seg[0] for the
+ * V-I table, seg[1] for the efficiency table (lut1d_eval_hint). */
+void fc_eval_hint(const fc_params *p, double i_A, fc_output *out, size_t seg[2]);
 /* Current that delivers electric power p_W (>= 0), by inverting V-I;
  * clamped to i_max_A. */
 double fc_current_for_power_A(const fc_params *p, double p_W);

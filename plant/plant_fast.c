@@ -65,6 +65,7 @@ pmo_status plant_fast_reset(plant_fast *pf, const plant_params *params, double s
     pf->sc_cp_F = sc_bank_cp_F(&params->sc);
     pf->sc_c_F = sc_bank_c_F(&params->sc);
     pf->sc_u_max_V = sc_bank_u_max_V(&params->sc);
+    pf->sc_inv_u_max2_perV2 = 1.0 / (pf->sc_u_max_V * pf->sc_u_max_V);
     return PMO_OK;
 }
 
@@ -79,13 +80,23 @@ static double storage_current_A(const dcdc_params *dc, size_t *seg, double e_V, 
     double p_src_req_W = dcdc_input_power_hint_W(dc, p_out_req_W, seg);
     double short_W = 0.0;
     double i_A = source_current_A(e_V, r_Ohm, p_src_req_W, &short_W);
+    bool limited = short_W > 0.0;
     if (i_A > i_max_A) {
         i_A = i_max_A;
+        limited = true;
     } else if (i_A < -i_max_A) {
         i_A = -i_max_A;
+        limited = true;
     }
     if ((empty && i_A > 0.0) || (full && i_A < 0.0)) {
         i_A = 0.0;
+        limited = true;
+    }
+    if (!limited) {
+        /* the current solves (E - R i) i = P: the source delivers what was asked */
+        *p_src_W = p_src_req_W;
+        *p_out_W = p_out_req_W;
+        return i_A;
     }
     double p_W = (e_V - r_Ohm * i_A) * i_A;
     *p_src_W = p_W;
@@ -105,8 +116,8 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
         double p_fc_out_req_W = (req->i_fc_A > 0.0 ? req->i_fc_A : 0.0) * u_bus_V;
         double p_fc_src_req_W =
             dcdc_input_power_hint_W(&pp->dcdc_fc, p_fc_out_req_W, &pf->seg_eta_fc);
-        fc_eval(&pp->fc, fc_current_for_power_with(&pp->fc, &pf->fc_curve, p_fc_src_req_W),
-                &pf->fc_op);
+        fc_eval_hint(&pp->fc, fc_current_for_power_with(&pp->fc, &pf->fc_curve, p_fc_src_req_W),
+                     &pf->fc_op, pf->seg_fc);
         double p_out_W =
             p_fc_src_req_W > 0.0 ? p_fc_out_req_W * (pf->fc_op.p_W / p_fc_src_req_W) : 0.0;
         pf->fc_out_W = p_out_W > p_fc_out_req_W ? p_fc_out_req_W : p_out_W;
@@ -198,7 +209,7 @@ pmo_status plant_fast_step(plant_fast *pf, const plant_request *req, double dt_s
     pf->e_bat_J += p_bat_src_W * dt_s;
     pf->e_sc_J += p_sc_src_W * dt_s;
     pf->ocv_bat_V = ocv1_V;
-    pf->soc_sc = pf->sc.u_2_V * fabs(pf->sc.u_2_V) / (pf->sc_u_max_V * pf->sc_u_max_V);
+    pf->soc_sc = pf->sc.u_2_V * fabs(pf->sc.u_2_V) * pf->sc_inv_u_max2_perV2;
     pf->e_loss_dcdc_J += ((p_fc_src_W - p_fc_out_W) + (p_bat_src_W - p_bat_out_W) +
                           (p_sc_src_W - p_sc_out_W)) * dt_s;
     double p_bus_W = p_fc_out_W + p_bat_out_W + p_sc_out_W;

@@ -35,6 +35,7 @@ typedef struct plant_fast {
     double ocv_bat_V;       /* g(bat.soc), kept with the state */
     /* supercap bank values (sc_bank_*), computed once */
     double sc_r1_Ohm, sc_rp_Ohm, sc_r2_Ohm, sc_r3_Ohm, sc_cp_F, sc_c_F, sc_u_max_V;
+    double sc_inv_u_max2_perV2; /* 1 / sc_u_max_V^2, for the energy-based SoC */
     double soc_sc;          /* sc_soc(sc) */
     double e_sc_cap_J;      /* sc_energy_J(sc) */
     /* The fuel-cell branch is a pure function of its request, which is held
@@ -43,7 +44,7 @@ typedef struct plant_fast {
     double fc_out_W;        /* its bus-side power delivered */
     fc_output fc_op;        /* its operating point */
     /* LUT segment hints of the tables read every sample (lut1d_eval_hint) */
-    size_t seg_ocv, seg_eta_bat, seg_eta_sc, seg_eta_fc;
+    size_t seg_ocv, seg_eta_bat, seg_eta_sc, seg_eta_fc, seg_fc[2];
     double t_s;
     bool energy_detail;     /* accumulate the loss and stored-energy terms below (true
                                after reset; false skips them, the states are the same) */
