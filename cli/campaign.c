@@ -168,13 +168,10 @@ pmo_status campaign_create(campaign *c, const pmopt_config *cfg, const cycle *cy
     c->hv_ref[2] = cfg->optimize.hv_ref_f3 > 0.0 ? cfg->optimize.hv_ref_f3
                                                  : cfg->plant.bat.i_max_A;
     c->n_ws = n_threads > 0 ? n_threads : 1;
-    c->ws = calloc(c->n_ws, sizeof *c->ws);
+    c->ws = sim_workspace_array_new(c->n_ws);
     if (c->ws == NULL) {
         veh_demand_free(&c->load);
         return pmo_fail(err, PMO_ERR_NOMEM, "campaign_create: out of memory");
-    }
-    for (size_t i = 0; i < c->n_ws; ++i) {
-        sim_workspace_init(&c->ws[i]);
     }
     return PMO_OK;
 }
@@ -184,10 +181,7 @@ void campaign_destroy(campaign *c)
     if (c == NULL) {
         return;
     }
-    for (size_t i = 0; c->ws != NULL && i < c->n_ws; ++i) {
-        sim_workspace_free(&c->ws[i]);
-    }
-    free(c->ws);
+    sim_workspace_array_free(c->ws, c->n_ws);
     c->ws = NULL;
     veh_demand_free(&c->load);
 }

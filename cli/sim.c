@@ -7,6 +7,7 @@
 #include "sim.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -50,6 +51,25 @@ static inline double min2(double a, double b)
 static inline double max2(double a, double b)
 {
     return b > a ? b : a;
+}
+
+sim_workspace *sim_workspace_array_new(size_t n)
+{
+    /* aligned_alloc wants a size that is a multiple of the alignment: the
+     * struct's alignment makes its size one */
+    sim_workspace *ws = aligned_alloc(SIM_CACHE_LINE, (n > 0 ? n : 1) * sizeof *ws);
+    for (size_t i = 0; ws != NULL && i < n; ++i) {
+        sim_workspace_init(&ws[i]);
+    }
+    return ws;
+}
+
+void sim_workspace_array_free(sim_workspace *ws, size_t n)
+{
+    for (size_t i = 0; ws != NULL && i < n; ++i) {
+        sim_workspace_free(&ws[i]);
+    }
+    free(ws);
 }
 
 static double now_ms(void)

@@ -44,11 +44,21 @@ typedef struct sim_setup {
                                     trajectory and every objective are unchanged */
 } sim_setup;
 
-/* Per-thread scratch: the dynamic plant is created on first use and reused. */
+/* Per-thread scratch: the dynamic plant is created on first use and reused.
+ * Aligned to 128 bytes (two cache lines, which the adjacent-line prefetcher
+ * moves together) and so padded to whole pairs, so that the workspaces of
+ * different threads never share a line: the fast plant writes its state
+ * every sample, and false sharing made two threads slower than one. */
+#define SIM_CACHE_LINE 128
 typedef struct sim_workspace {
-    plant_sim *dyn;
+    _Alignas(SIM_CACHE_LINE) plant_sim *dyn;
     plant_fast fast;
 } sim_workspace;
+
+/* An array of 'n' workspaces, cache-line aligned, initialised; free with
+ * sim_workspace_array_free.  NULL when out of memory. */
+sim_workspace *sim_workspace_array_new(size_t n);
+void sim_workspace_array_free(sim_workspace *ws, size_t n);
 
 void sim_workspace_init(sim_workspace *ws);
 void sim_workspace_free(sim_workspace *ws);
