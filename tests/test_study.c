@@ -31,6 +31,8 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+
+#include "cli_test.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,80 +42,14 @@
 
 #include "pmo_status.h"
 
-#define OUT_CAP 65536
 #define FIXTURE "tests/data/study_run"
-
-typedef struct run_result {
-    int rc;
-    char out[OUT_CAP];
-    char err[OUT_CAP];
-} run_result;
 
 static char g_tmp[256];
 
-static const char *pmopt_path(void)
-{
-    const char *p = getenv("PMOPT");
-    return p != NULL && p[0] != '\0' ? p : "build/pmopt";
-}
-
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    buf[0] = '\0';
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return;
-    }
-    size_t n = fread(buf, 1, cap - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-}
-
-static bool exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
+/* run_pmopt_in with this process's scratch directory */
 static void run_pmopt(const char *env, const char *args, run_result *r)
 {
-    char out_path[400], err_path[400], rc_path[400], cmd[4096];
-    snprintf(out_path, sizeof out_path, "%s/cmd.out", g_tmp);
-    snprintf(err_path, sizeof err_path, "%s/cmd.err", g_tmp);
-    snprintf(rc_path, sizeof rc_path, "%s/cmd.rc", g_tmp);
-    snprintf(cmd, sizeof cmd, "%s \"%s\" %s >\"%s\" 2>\"%s\"; echo $? >\"%s\"", env, pmopt_path(),
-             args, out_path, err_path, rc_path);
-    assert_int_not_equal(system(cmd), -1);
-    char rc_text[32];
-    read_all(rc_path, rc_text, sizeof rc_text);
-    r->rc = -1;
-    assert_int_equal(sscanf(rc_text, "%d", &r->rc), 1);
-    read_all(out_path, r->out, sizeof r->out);
-    read_all(err_path, r->err, sizeof r->err);
-}
-
-static double value_of(const char *out, const char *key)
-{
-    size_t kl = strlen(key);
-    for (const char *p = out; p != NULL && *p != '\0';) {
-        if (strncmp(p, key, kl) == 0 && p[kl] == '=') {
-            return strtod(p + kl + 1, NULL);
-        }
-        p = strchr(p, '\n');
-        if (p != NULL) {
-            ++p;
-        }
-    }
-    return NAN;
-}
-
-static size_t count_lines(const char *s)
-{
-    size_t n = 0;
-    for (; *s != '\0'; ++s) {
-        n += *s == '\n';
-    }
-    return n;
+    run_pmopt_in(g_tmp, env, args, r);
 }
 
 static void sh(const char *fmt, const char *a, const char *b)
@@ -243,7 +179,7 @@ static void fixture_priority_cases(void **state)
     assert_true(rows[2].j_fc_kJ <= rows[1].j_fc_kJ && rows[1].j_fc_kJ < rows[0].j_fc_kJ);
     assert_true(rows[2].dsoc_bat <= rows[1].dsoc_bat && rows[1].dsoc_bat < rows[0].dsoc_bat);
     assert_true(rows[1].row == rows[2].row); /* measured: Cases 2 and 3 coincide here */
-    static char rep[OUT_CAP];
+    static char rep[CLI_TEST_OUT_CAP];
     snprintf(path, sizeof path, "%s/report.md", dir);
     read_all(path, rep, sizeof rep);
     assert_non_null(strstr(rep, "seed 3, population 24, 15 generations"));
@@ -283,7 +219,7 @@ static void recorded_override_applies(void **state)
     prow rows[3];
     read_priority(out, rows);
     /* independent: 'pmopt simulate' on reference.ini edited to 2 strings */
-    static char text[OUT_CAP];
+    static char text[CLI_TEST_OUT_CAP];
     read_all("configs/reference.ini", text, sizeof text);
     char *at = strstr(text, "sc_parallel = 4 ");
     assert_non_null(at);
@@ -313,7 +249,7 @@ static void recorded_override_applies(void **state)
     assert_false(exists(path));
     snprintf(path, sizeof path, "%s/priority.gp", out);
     assert_true(exists(path));
-    static char rep[OUT_CAP];
+    static char rep[CLI_TEST_OUT_CAP];
     snprintf(path, sizeof path, "%s/report.md", out);
     read_all(path, rep, sizeof rep);
     assert_non_null(strstr(rep, "Plot skipped"));

@@ -43,6 +43,8 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+
+#include "cli_test.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,82 +56,15 @@
 #include "pmo_status.h"
 #include "study_util.h"
 
-#define OUT_CAP 65536
 #define MAX_ROWS 16
 #define MAX_COLS 160
 
-typedef struct run_result {
-    int rc;
-    char out[OUT_CAP];
-    char err[OUT_CAP];
-} run_result;
-
 static char g_tmp[256]; /* this process's scratch directory */
 
-static const char *pmopt_path(void)
-{
-    const char *p = getenv("PMOPT");
-    return p != NULL && p[0] != '\0' ? p : "build/pmopt";
-}
-
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    buf[0] = '\0';
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return;
-    }
-    size_t n = fread(buf, 1, cap - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-}
-
-static bool exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* Runs "ENV $PMOPT ARGS" with stdout, stderr and the status captured. */
+/* run_pmopt_in with this process's scratch directory */
 static void run_pmopt(const char *env, const char *args, run_result *r)
 {
-    char out_path[600], err_path[600], rc_path[600], cmd[4096];
-    snprintf(out_path, sizeof out_path, "%s/cmd.out", g_tmp);
-    snprintf(err_path, sizeof err_path, "%s/cmd.err", g_tmp);
-    snprintf(rc_path, sizeof rc_path, "%s/cmd.rc", g_tmp);
-    snprintf(cmd, sizeof cmd, "%s \"%s\" %s >\"%s\" 2>\"%s\"; echo $? >\"%s\"", env, pmopt_path(),
-             args, out_path, err_path, rc_path);
-    assert_int_not_equal(system(cmd), -1);
-    char rc_text[32];
-    read_all(rc_path, rc_text, sizeof rc_text);
-    r->rc = -1;
-    assert_int_equal(sscanf(rc_text, "%d", &r->rc), 1);
-    read_all(out_path, r->out, sizeof r->out);
-    read_all(err_path, r->err, sizeof r->err);
-}
-
-static double value_of(const char *out, const char *key)
-{
-    size_t kl = strlen(key);
-    for (const char *p = out; p != NULL && *p != '\0';) {
-        if (strncmp(p, key, kl) == 0 && p[kl] == '=') {
-            return strtod(p + kl + 1, NULL);
-        }
-        p = strchr(p, '\n');
-        if (p != NULL) {
-            ++p;
-        }
-    }
-    return NAN;
-}
-
-static size_t count_lines(const char *s)
-{
-    size_t n = 0;
-    for (; *s != '\0'; ++s) {
-        n += *s == '\n';
-    }
-    return n;
+    run_pmopt_in(g_tmp, env, args, r);
 }
 
 /* A small CSV table: header names and numeric rows ("nan" allowed). */
@@ -195,7 +130,7 @@ static size_t col(const table *t, const char *name)
  * study itself did not build). */
 static void write_config_k(const char *path, size_t k)
 {
-    static char text[OUT_CAP];
+    static char text[CLI_TEST_OUT_CAP];
     read_all("configs/reference.ini", text, sizeof text);
     char *at = strstr(text, "sc_parallel = 4 ");
     assert_non_null(at);
@@ -253,7 +188,7 @@ static void reference_sweep(void **state)
         assert_true(row[1] == 4.0);
         assert_true(row[10] == 16.0 * 7.0);
         assert_true(row[11] > 0.0);
-        char man[1400], text[OUT_CAP];
+        char man[1400], text[CLI_TEST_OUT_CAP];
         snprintf(man, sizeof man, "%s/sc_%zu/manifest.ini", dir, k);
         read_all(man, text, sizeof text);
         char want[64];
@@ -353,7 +288,7 @@ static void reference_sweep(void **state)
     assert_true(range_opt[3] < range_opt[1] && range_opt[3] < range_opt[2]);
     assert_true(range_opt[3] > 0.05);                        /* not constant */
     /* the report says the same, and how it was run */
-    static char rep[OUT_CAP];
+    static char rep[CLI_TEST_OUT_CAP];
     snprintf(path, sizeof path, "%s/report.md", dir);
     read_all(path, rep, sizeof rep);
     assert_non_null(strstr(rep, "seed 1, population 16, 6 generations, 2 threads"));
@@ -407,7 +342,7 @@ static void n_fc_without_gnuplot(void **state)
     const size_t want[4][2] = {{2, 4}, {4, 4}, {2, 8}, {4, 8}};
     for (size_t i = 0; i < 4; ++i) {
         assert_true(t.v[i][0] == (double)want[i][0] && t.v[i][1] == (double)want[i][1]);
-        char man[1400], text[OUT_CAP], key[80];
+        char man[1400], text[CLI_TEST_OUT_CAP], key[80];
         snprintf(man, sizeof man, "%s/sc_%zu_fc_%zu/manifest.ini", dir, want[i][0], want[i][1]);
         read_all(man, text, sizeof text);
         snprintf(key, sizeof key, "overrides = sc_parallel=%zu,n_fc=%zu\n", want[i][0],
@@ -426,7 +361,7 @@ static void n_fc_without_gnuplot(void **state)
         snprintf(path, sizeof path, "%s/%s.svg", dir, plots[p]);
         assert_false(exists(path));
     }
-    static char rep[OUT_CAP];
+    static char rep[CLI_TEST_OUT_CAP];
     snprintf(path, sizeof path, "%s/report.md", dir);
     read_all(path, rep, sizeof rep);
     assert_non_null(strstr(rep, "Plots skipped"));
