@@ -623,11 +623,14 @@ static int on_generation(const nsga2_progress *p, void *user)
 
 /* ---- plots ---- */
 
+/* Each plot's script draws it twice, as PNG and as SVG: the plot body is
+ * written once per terminal. */
 static void plot_run(const char *dir, const campaign *c)
 {
-    char script[2048];
-    snprintf(script, sizeof script,
-             "set terminal pngcairo size 900,650\nset output 'front.png'\n"
+    static const char *const terminals[2][2] = {{"pngcairo", "png"}, {"svg", "svg"}};
+    char body[1600], script[4096];
+    size_t used = 0;
+    snprintf(body, sizeof body,
              "set datafile separator ','\nset datafile columnheaders\nset grid\n"
              "set title 'Pareto front (fast fidelity; dynamic re-simulation where done)'\n"
              "set xlabel '%s'\nset ylabel 'f2: {/Symbol a}|dSoC_{b}| + {/Symbol b}|dSoC_{sc}|'\n"
@@ -635,11 +638,15 @@ static void plot_run(const char *dir, const campaign *c)
              "'' using 'dyn_%s':'dyn_f2_penalty' with points pt 6 ps 2 title 'dynamic'\n",
              c->f1_is_h2 ? "f1: hydrogen [g]" : "f1: J_{FC} [kJ]", campaign_obj_name(c, 0),
              campaign_obj_name(c, 0));
+    for (size_t t = 0; t < 2; ++t) {
+        used += (size_t)snprintf(script + used, sizeof script - used,
+                                 "set terminal %s size 900,650\nset output 'front.%s'\n%s",
+                                 terminals[t][0], terminals[t][1], body);
+    }
     pmopt_gnuplot(dir, "front", script, stderr);
-    snprintf(script, sizeof script,
-             "set terminal pngcairo size 900,900\nset output 'convergence.png'\n"
+    snprintf(body, sizeof body,
              "set datafile separator ','\nset datafile columnheaders\nset grid\n"
-             "set multiplot layout 3,1\nset ylabel 'best %s' noenhanced\n"
+             "set multiplot layout 3,1\nset ylabel 'best %s' noenhanced\nunset xlabel\n"
              "plot 'convergence.csv' using 'generation':'best_%s' with linespoints notitle\n"
              "set ylabel 'best f2_penalty' noenhanced\n"
              "plot 'convergence.csv' using 'generation':'best_f2_penalty' with linespoints "
@@ -648,6 +655,12 @@ static void plot_run(const char *dir, const campaign *c)
              "plot 'convergence.csv' using 'generation':'hypervolume' with linespoints notitle\n"
              "unset multiplot\n",
              campaign_obj_name(c, 0), campaign_obj_name(c, 0));
+    used = 0;
+    for (size_t t = 0; t < 2; ++t) {
+        used += (size_t)snprintf(script + used, sizeof script - used,
+                                 "set terminal %s size 900,900\nset output 'convergence.%s'\n%s",
+                                 terminals[t][0], terminals[t][1], body);
+    }
     pmopt_gnuplot(dir, "convergence", script, stderr);
 }
 
@@ -690,7 +703,15 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
                     r->f[1], r->dyn[0], r->dyn[1]);
         }
     }
-    fprintf(f.fp, "\n![front](front.png)\n\n![convergence](convergence.png)\n\n## Findings\n\n");
+    if (pmopt_gnuplot_available()) {
+        fprintf(f.fp, "\n![front](front.png)\n\n![convergence](convergence.png)\n\n"
+                      "(also `front.svg`, `convergence.svg`; scripts `front.gp`, "
+                      "`convergence.gp`)\n\n## Findings\n\n");
+    } else {
+        fprintf(f.fp, "\nPlots were skipped: gnuplot was not found. The scripts `front.gp` and "
+                      "`convergence.gp` are next to their data; run them with gnuplot in this "
+                      "directory.\n\n## Findings\n\n");
+    }
     if (n_rows == 0) {
         fprintf(f.fp, "No feasible solution was found: widen the bounds or raise the budget.\n");
     } else {
