@@ -684,12 +684,14 @@ static pmo_status report_write(const char *dir, const run_info *ri, const front_
             "- config: `%s` (hash %016" PRIx64 "), copied as `config.ini`\n"
             "- pmopt %s, seed %" PRIu64 ", population %zu, %zu of %zu generations (%s)\n"
             "- %zu evaluations, %zu failed simulations, %zu threads, %.1f s\n"
-            "- %zu dynamic re-simulations of front rows, %zu failed (their dyn values are nan)\n"
+            "- %zu dynamic re-simulations of front rows, %zu failed%s\n"
             "- %zu decision variables searched, %zu fixed; objectives `%s`, `f2_penalty`%s\n"
             "- hypervolume reference point: %.6g, %.6g\n\n",
             ri->cfg->meta.name, ri->cfg->content_hash, PMOPT_VERSION, ri->seed, ri->pop,
             ri->generation, ri->generations, ri->status, ri->evaluations, ri->failures,
-            ri->threads, ri->wall_s, ri->dyn_runs, ri->dyn_failures, c->vars.n_free, (size_t)PM_N_VEC - c->vars.n_free, f1n,
+            ri->threads, ri->wall_s, ri->dyn_runs, ri->dyn_failures,
+            ri->dyn_failures > 0 ? " (their dyn values are nan)" : "", c->vars.n_free,
+            (size_t)PM_N_VEC - c->vars.n_free, f1n,
             c->n_obj > 2 ? ", `f3_i_bat_rms_A`" : "", c->hv_ref[0], c->hv_ref[1]);
     fprintf(f.fp, "## Front (%zu feasible non-dominated rows, `front.csv`)\n\n", n_rows);
     if (n_rows > 0) {
