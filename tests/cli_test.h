@@ -9,10 +9,12 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #define CLI_TEST_OUT_CAP 65536
 
@@ -91,6 +93,26 @@ static inline size_t count_lines(const char *s)
         n += *s == '\n';
     }
     return n;
+}
+
+/* A fresh scratch directory "$BUILD/NAME.TAG" (TAG from the stack address
+ * and the time, so that concurrent runs differ); 0 on success. */
+static inline int scratch_dir_create(char *dir, size_t cap, const char *name)
+{
+    const char *build = getenv("BUILD");
+    int here = 0;
+    unsigned long tag = (unsigned long)(uintptr_t)&here ^ (unsigned long)time(NULL);
+    snprintf(dir, cap, "%s/%s.%lx", build != NULL && build[0] ? build : "build", name, tag);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static inline int scratch_dir_remove(const char *dir)
+{
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    return system(cmd) == 0 ? 0 : -1;
 }
 
 #endif /* PMOPT_CLI_TEST_H */

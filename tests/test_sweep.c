@@ -469,22 +469,13 @@ static void bad_input_exit_2(void **state)
 static int setup(void **state)
 {
     (void)state;
-    const char *build = getenv("BUILD");
-    int here = 0;
-    unsigned long tag = (unsigned long)(uintptr_t)&here ^ (unsigned long)time(NULL);
-    snprintf(g_tmp, sizeof g_tmp, "%s/test_sweep.%lx", build != NULL && build[0] ? build : "build",
-             tag);
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", g_tmp, g_tmp);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_dir_create(g_tmp, sizeof g_tmp, "test_sweep");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", g_tmp);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_dir_remove(g_tmp);
 }
 
 int main(void)
