@@ -46,8 +46,16 @@
  * of process state of the campaign (cli/ only). */
 static volatile sig_atomic_t optimize_stop_signal = 0;
 
+/* The first SIGINT/SIGTERM asks for a stop after the current generation; a
+ * second one ends the process at once (every file in RUN is complete at any
+ * instant, so nothing is lost but the generation in progress). */
 static void optimize_on_signal(int sig)
 {
+    if (optimize_stop_signal != 0) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
     optimize_stop_signal = sig;
 }
 
