@@ -17,15 +17,18 @@ INC_common     := -Icommon
 INC_controller := -Icontroller
 INC_plant      := -Icommon -Iplant
 INC_nsga2      := -Icommon -Insga2
-INC_codegen    := -Icommon -Icontroller -Icodegen
+# fmu/: the FMI wrapper compiled into the FMUs that 'pmopt fmu' writes (not
+# linked into pmopt); codegen/ reads its variable list (pmfmu_vars.h)
+INC_fmu        := -Icontroller -Ifmu
+INC_codegen    := -Icommon -Icontroller -Ifmu -Icodegen
 INC_baselines  := -Icommon -Iplant -Ibaselines
 INC_emulate    := -Icommon -Icontroller -Iplant -Iemulate
 INC_campaign   := -Icommon -Icontroller -Iplant -Insga2 -Icodegen -Ibaselines -Iemulate \
-                  -Icampaign
+                  -Icampaign -Icampaign/workflows
 INC_cli        := $(INC_campaign) -Icli
 # mpi/ (pmopt-mpi only, 'make mpi'): the campaign's evaluations over MPI ranks
 INC_mpi        := $(INC_campaign) -Impi
-LAYERS         := common controller plant nsga2 codegen baselines emulate campaign cli mpi
+LAYERS         := common controller fmu plant nsga2 codegen baselines emulate campaign cli mpi
 # tests and benchmarks see every layer
 INCS    := $(INC_cli)
 LAYER_INC = $(INC_cli)
@@ -36,10 +39,11 @@ ALL_CFLAGS  = -std=c11 $(WARN) $(CFLAGS) -fopenmp $(LAYER_INC) -MMD -MP
 CTRL_CFLAGS = -std=c99 $(WARN) $(CFLAGS) $(INC_controller) -MMD -MP
 SUNLIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
            -lsundials_sunlinsoldense
-LDLIBS  := $(SUNLIBS) -linih -fopenmp -lm
+LDLIBS  := $(SUNLIBS) -linih -lzip -fopenmp -lm
 
 DEB_PKGS := libsundials-dev libinih-dev libcmocka-dev gnuplot-nox gcc-arm-none-eabi \
-            libnewlib-arm-none-eabi qemu-system-arm cppcheck
+            libnewlib-arm-none-eabi qemu-system-arm cppcheck libzip-dev \
+            libxml2-dev zlib1g-dev libminizip-dev libxml2-utils
 DEPS_STAMP := build/.deps-ok
 
 COMMON_SRC := $(wildcard common/*.c)
@@ -52,14 +56,19 @@ NSGA2_SRC  := $(wildcard nsga2/*.c)
 CG_SRC     := $(wildcard codegen/*.c)
 BASE_SRC   := $(wildcard baselines/*.c)
 EMU_SRC    := $(wildcard emulate/*.c)
-CAMP_SRC   := $(wildcard campaign/*.c)
+CAMP_SRC   := $(wildcard campaign/*.c campaign/workflows/*.c)
+# The sources an FMU is compiled from, embedded in pmopt ('pmopt fmu'):
+# the controller's firmware core and headers and the FMI wrapper of fmu/.
+FMU_SRC    := $(wildcard fmu/*.c fmu/*.h)
+FMU_EMBED  := $(CTRL_CORE_SRC) $(wildcard controller/*.h) $(FMU_SRC)
+FMU_GEN    := $(BUILD)/gen/fmu_sources.c
 CLI_SRC    := $(filter-out cli/main.c cli/main_mpi.c,$(wildcard cli/*.c))
 TEST_SRC   := $(wildcard tests/unit/test_*.c tests/system/test_*.c)
 BENCH_SRC  := $(wildcard bench/bench_*.c)
 
 obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
 LIB_OBJS  := $(call obj,$(COMMON_SRC) $(PLANT_SRC) $(NSGA2_SRC) $(CG_SRC) $(BASE_SRC) \
-                        $(EMU_SRC) $(CAMP_SRC) $(CLI_SRC))
+                        $(EMU_SRC) $(CAMP_SRC) $(CLI_SRC)) $(BUILD)/obj/gen/fmu_sources.o
 CTRL_OBJS := $(call obj,$(CTRL_SRC))
 LIBPMOPT  := $(BUILD)/libpmopt.a
 TESTS     := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
@@ -91,6 +100,14 @@ $(BUILD)/obj/controller/%.o: controller/%.c Makefile | $(DEPS_STAMP)
 $(BUILD)/obj/%.o: %.c Makefile | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(FMU_GEN): $(FMU_EMBED) scripts/embed.sh Makefile
+	@mkdir -p $(@D)
+	sh scripts/embed.sh $@ $(FMU_EMBED)
+
+$(BUILD)/obj/gen/fmu_sources.o: $(FMU_GEN) Makefile | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) -std=c11 $(WARN) $(CFLAGS) $(INC_campaign) -MMD -MP -c $< -o $@
 
 $(LIBPMOPT): $(LIB_OBJS) $(CTRL_OBJS)
 	@mkdir -p $(@D)

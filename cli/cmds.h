@@ -19,6 +19,7 @@ int pmopt_cmd_verify(int argc, char **argv);
 int pmopt_cmd_testproblem(int argc, char **argv);
 int pmopt_cmd_simulate(int argc, char **argv);
 int pmopt_cmd_codegen(int argc, char **argv);
+int pmopt_cmd_fmu(int argc, char **argv);
 int pmopt_cmd_optimize(int argc, char **argv);
 int pmopt_cmd_pick(int argc, char **argv);
 int pmopt_cmd_sweep(int argc, char **argv);

@@ -28,6 +28,7 @@ static const pmopt_command commands[] = {
     {"patterns", pmopt_cmd_patterns, "drive-pattern classes of training cycles: windows, features, k-means"},
     {"evaluate", pmopt_cmd_evaluate, "controllers and the DP optimum per drive cycle, charge-corrected"},
     {"codegen", pmopt_cmd_codegen, "write a parameter file as a C header for the controller"},
+    {"fmu", pmopt_cmd_fmu, "the controller as a co-simulation FMU (FMI 2.0 / 3.0)"},
     {"testproblem", pmopt_cmd_testproblem, "run NSGA-II on a standard test problem (ZDT, DTLZ, ...)"},
 };
 

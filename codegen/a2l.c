@@ -33,10 +33,6 @@ static void a2l_string(const char *in, char *out, size_t n)
 
 /* ---- fields ---- */
 
-typedef struct a2l_column {
-    const char *what;  /* for the long identifier */
-} a2l_column;
-
 /* The six row members (pm_core.h PM_COL_*), in row order. */
 static const char *const column_what[PM_ROW_WIDTH] = {
     "fuel-cell bus current target I_FCin, >= 0",
@@ -60,6 +56,20 @@ static const char *const global_what[PM_N_FIELDS - PM_N_MODES * PM_ROW_WIDTH] = 
     "direction hysteresis, 0 .. i_deadband_A; fixed setting",
     "SoC hysteresis width h, 2 h below every window; fixed setting",
 };
+
+void cg_field_describe(size_t i, char *buf, size_t n)
+{
+    const pm_field_desc *fd = pm_field(i);
+    if (fd == NULL) {
+        snprintf(buf, n, "%s", "");
+    } else if (fd->mode != PM_MODE_NONE) {
+        const pm_mode_info *mi = pm_mode_describe(fd->mode);
+        snprintf(buf, n, "mode %d %s (%s): %s", (int)fd->mode, mi->name, mi->condition,
+                 column_what[i % PM_ROW_WIDTH]);
+    } else {
+        snprintf(buf, n, "%s", global_what[i - PM_FIELD_B_MIN]);
+    }
+}
 
 bool cg_a2l_limits(size_t i, unsigned real_bits, double *lower, double *upper)
 {
@@ -200,13 +210,7 @@ static void emit_value(cg_out *o, const cg_a2l_options *opt, size_t i, const cha
     (void)cg_a2l_limits(i, opt->real_bits, &lo, &hi);
     const uint32_t addr = opt->address + (uint32_t)(fd->offset / 8u * (opt->real_bits / 8u));
     char what[A2L_TEXT_MAX], raw[A2L_TEXT_MAX];
-    if (fd->mode != PM_MODE_NONE) {
-        const pm_mode_info *mi = pm_mode_describe(fd->mode);
-        snprintf(raw, sizeof raw, "mode %d %s (%s): %s", (int)fd->mode, mi->name, mi->condition,
-                 column_what[i % PM_ROW_WIDTH]);
-    } else {
-        snprintf(raw, sizeof raw, "%s", global_what[i - PM_FIELD_B_MIN]);
-    }
+    cg_field_describe(i, raw, sizeof raw);
     a2l_string(raw, what, sizeof what);
     const char *unit = strcmp(fd->unit, "soc") == 0 ? "1" : fd->unit;
     cg_emit(o,

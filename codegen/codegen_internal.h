@@ -9,6 +9,7 @@
 #define PMOPT_CODEGEN_INTERNAL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdio.h>
 
 typedef struct cg_out {
@@ -25,5 +26,11 @@ void cg_emit(cg_out *o, const char *fmt, ...);
  * text, the continuation lines indented under the text; 'raw' is
  * sanitised (cg_sanitize_comment), "(none)" when it is empty. */
 void cg_emit_wrapped(cg_out *o, const char *label, const char *raw);
+
+/* What field 'i' of pm_core.h's flat view is (the A2L's long identifier,
+ * the FMU's variable description): "mode M NAME (CONDITION): MEMBER" for a
+ * row field, the boundary's or setting's meaning otherwise; "" for a bad
+ * index.  Defined in a2l.c. */
+void cg_field_describe(size_t i, char *buf, size_t n);
 
 #endif /* PMOPT_CODEGEN_INTERNAL_H */

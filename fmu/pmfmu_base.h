@@ -1,0 +1,60 @@
+/*
+ * pmfmu_base.h -- what every model kind inside a pmopt FMU shares
+ * (pmfmu.h): the instance's name and logger, its phase in the FMI life
+ * cycle, and its time kept as start + k * ts_s (a product, so that a long
+ * run does not drift), with the checks of a fixed-step co-simulation slave.
+ * Internal to the FMU's sources.
+ */
+#ifndef PMFMU_BASE_H
+#define PMFMU_BASE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "pmfmu.h"
+
+typedef enum pmfmu_phase {
+    PMFMU_INSTANTIATED = 0,
+    PMFMU_INIT,
+    PMFMU_STEP,
+    PMFMU_TERMINATED,
+    PMFMU_FAILED
+} pmfmu_phase;
+
+typedef struct pmfmu_base {
+    pmfmu_log_fn log;
+    void *env;
+    char name[64];
+    pmfmu_phase phase;
+    double ts_s;      /* the fixed communication step: the controller's sample period */
+    double t0_s;      /* start time */
+    uint64_t k;       /* steps taken */
+} pmfmu_base;
+
+void pmfmu_base_init(pmfmu_base *b, const char *name, pmfmu_log_fn log, void *env,
+                     double ts_s);
+
+/* Formats one line and gives it to the logger; returns 'level'. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+int pmfmu_logf(const pmfmu_base *b, int level, const char *fmt, ...);
+
+/* PMFMU_OK when the instance is in one of the phases of 'mask' (bits 1 <<
+ * phase), else logs "FUNCTION: not allowed ..." and returns PMFMU_ERROR. */
+int pmfmu_base_phase(const pmfmu_base *b, unsigned mask, const char *function);
+#define PMFMU_IN(p) (1u << (unsigned)(p))
+
+/* The instance's time, t0_s + k * ts_s. */
+double pmfmu_base_time_s(const pmfmu_base *b);
+
+/* The checks of a step from t_s of h_s: the phase, h_s equal to ts_s and
+ * t_s to the instance's time (both within 1e-6 ts_s, the rounding of a
+ * master's sums of steps).  Logs and returns PMFMU_ERROR otherwise. */
+int pmfmu_base_step_check(const pmfmu_base *b, double t_s, double h_s);
+
+/* The failed phase after an error in a step (the FMI standards' Error:
+ * only reset or free may follow); returns PMFMU_ERROR. */
+int pmfmu_base_fail(pmfmu_base *b);
+
+#endif /* PMFMU_BASE_H */

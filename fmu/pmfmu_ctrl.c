@@ -1,0 +1,348 @@
+/*
+ * pmfmu_ctrl.c -- the controller FMU's model (pmfmu.h): the firmware core
+ * of controller/ (pm_core.h: pm_init, pm_step; Moulik & Soeffker 2016,
+ * section 6.1, figs 16-19) with the parameter set of the generated header
+ * that pmfmu_model.h includes, behind value references (pmfmu_vars.h).
+ *
+ * Semantics of a step.  doStep(t, ts_s) samples the inputs set before it
+ * (i_board_A, soc_bat, soc_sc: the values at t) and runs one pm_step; the
+ * outputs after it are that sample's requests, which the converters hold
+ * over [t, t + ts_s).  Before the first step they are pm_init's state: 0 A,
+ * mode 0.  The communication step is fixed at the set's ts_s: pm_step's
+ * rate limits are per sample, so another step would change the controller.
+ *
+ * Parameters.  The PM_N_VEC LUT values and SoC boundaries are tunable (set
+ * in initialization or step mode; the set is validated with
+ * pm_params_validate when the next step starts, and an invalid set is an
+ * error naming the field); i_deadband_A, i_hyst_A and soc_hyst are fixed
+ * (before initialization ends); ts_s is a constant (the step).  Values are
+ * stored as pm_real: in the float build (PM_REAL_FLOAT) a value set is
+ * rounded to binary32, as the float build's header rounds it, and every
+ * output is a binary32 value widened exactly.
+ */
+#include "pmfmu.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pm_core.h"
+#include "pmfmu_base.h"
+#include "pmfmu_model.h"
+#include "pmfmu_vars.h"
+
+#define PMFMU_N_ROW_FIELDS ((size_t)PM_N_MODES * (size_t)PM_ROW_WIDTH)
+
+struct pmfmu {
+    pmfmu_base b;
+    pm_params p;          /* the working set: the generated one, then what was set */
+    bool p_changed;       /* validated at the next step */
+    pm_state st;
+    pm_inputs in;
+    pm_outputs out;
+    pm_status last;       /* pm_step's status of the last step */
+    char exact[3][48];    /* the requests as "%a" */
+};
+
+static const char *const pmfmu_field_names[PM_N_FIELDS] = {PMFMU_FIELD_NAME_LIST};
+
+static const char *pmfmu_status_text(pm_status s)
+{
+#define PMFMU_AS_STATUS_TEXT(name, text) text,
+    static const char *const texts[PM_STATUS_COUNT] = {PM_STATUS_LIST(PMFMU_AS_STATUS_TEXT)};
+    return (unsigned)s < (unsigned)PM_STATUS_COUNT ? texts[s] : "unknown status";
+}
+
+const char *pmfmu_model_identifier(void)
+{
+    return PMFMU_MODEL_IDENTIFIER;
+}
+
+const char *pmfmu_token(void)
+{
+    return PMFMU_TOKEN;
+}
+
+/* Field i of pm_core.h's flat view (row fields mode by mode, then the
+ * boundaries, then the settings); NULL for a bad index. */
+static pm_real *pmfmu_field(pm_params *p, size_t i)
+{
+    pm_real *v = NULL;
+    if (i < PMFMU_N_ROW_FIELDS) {
+        pm_row *r = &p->rows[i / (size_t)PM_ROW_WIDTH];
+        switch (i % (size_t)PM_ROW_WIDTH) {
+        case PM_COL_I_FCIN: v = &r->i_fcin_A; break;
+        case PM_COL_POWERSPLIT: v = &r->powersplit; break;
+        case PM_COL_I_BAT_MAX: v = &r->i_bat_max_A; break;
+        case PM_COL_I_BAT_MIN: v = &r->i_bat_min_A; break;
+        case PM_COL_RATELIMIT_FC: v = &r->ratelimit_fc_Aps; break;
+        default: v = &r->ratelimit_bat_Aps; break;
+        }
+        return v;
+    }
+    switch (i) {
+    case PM_FIELD_B_MIN: v = &p->b_min; break;
+    case PM_FIELD_B_MAX: v = &p->b_max; break;
+    case PM_FIELD_SC_MIN: v = &p->sc_min; break;
+    case PM_FIELD_SC_MAX: v = &p->sc_max; break;
+    case PM_FIELD_SC_OPT_LOW: v = &p->sc_opt_low; break;
+    case PM_FIELD_SC_OPT_HIGH: v = &p->sc_opt_high; break;
+    case PM_FIELD_TS: v = &p->ts_s; break;
+    case PM_FIELD_DEADBAND: v = &p->i_deadband_A; break;
+    case PM_FIELD_HYST_I: v = &p->i_hyst_A; break;
+    case PM_FIELD_HYST_SOC: v = &p->soc_hyst; break;
+    default: break;
+    }
+    return v;
+}
+
+/* The parameter field a value reference names, or PM_N_FIELDS. */
+static size_t pmfmu_param_index(unsigned vr)
+{
+    if (vr >= PMFMU_VR_SET(0) && vr - PMFMU_VR_SET(0) < (unsigned)PM_N_FIELDS) {
+        return (size_t)(vr - PMFMU_VR_SET(0));
+    }
+    return (size_t)PM_N_FIELDS;
+}
+
+static void pmfmu_start_values(pmfmu *m)
+{
+    m->p = PMFMU_PARAMS;
+    m->p_changed = false;
+    m->in.i_board_A = (pm_real)0;
+    m->in.soc_bat = (pm_real)PMFMU_SOC_BAT_START;
+    m->in.soc_sc = (pm_real)PMFMU_SOC_SC_START;
+    memset(&m->st, 0, sizeof m->st);
+    memset(&m->out, 0, sizeof m->out);
+    m->out.mode = PM_MODE_NONE;
+    m->last = PM_OK;
+}
+
+pmfmu *pmfmu_new(const char *instance_name, const char *token, pmfmu_log_fn log, void *env)
+{
+    pmfmu_base probe;
+    pmfmu_base_init(&probe, instance_name, log, env, (double)PMFMU_PARAMS.ts_s);
+    if (token == NULL || strcmp(token, PMFMU_TOKEN) != 0) {
+        (void)pmfmu_logf(&probe, PMFMU_ERROR,
+                         "instantiate: token '%s' is not this binary's (expected %s: the model "
+                         "description of the same FMU)",
+                         token != NULL ? token : "", PMFMU_TOKEN);
+        return NULL;
+    }
+    pmfmu *m = calloc(1, sizeof *m);
+    if (m == NULL) {
+        (void)pmfmu_logf(&probe, PMFMU_FATAL, "instantiate: out of memory");
+        return NULL;
+    }
+    m->b = probe;
+    pmfmu_start_values(m);
+    return m;
+}
+
+void pmfmu_free(pmfmu *m)
+{
+    free(m);
+}
+
+int pmfmu_reset(pmfmu *m)
+{
+    pmfmu_base_init(&m->b, m->b.name, m->b.log, m->b.env, (double)PMFMU_PARAMS.ts_s);
+    pmfmu_start_values(m);
+    return PMFMU_OK;
+}
+
+int pmfmu_enter_init(pmfmu *m, double t_start_s)
+{
+    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INSTANTIATED), "enterInitializationMode");
+    if (st == PMFMU_OK) {
+        m->b.t0_s = t_start_s;
+        m->b.phase = PMFMU_INIT;
+    }
+    return st;
+}
+
+/* pm_params_validate on the working set, the offending field named. */
+static int pmfmu_validate(pmfmu *m, const char *function)
+{
+    size_t bad = (size_t)PM_N_FIELDS;
+    pm_status s = pm_params_validate(&m->p, &bad);
+    if (s == PM_OK) {
+        m->p_changed = false;
+        return PMFMU_OK;
+    }
+    return pmfmu_logf(&m->b, PMFMU_ERROR,
+                      "%s: parameter %s = %.17g: %s (expected a set that pm_params_validate "
+                      "accepts)",
+                      function, bad < (size_t)PM_N_FIELDS ? pmfmu_field_names[bad] : "?",
+                      bad < (size_t)PM_N_FIELDS ? (double)*pmfmu_field(&m->p, bad) : (double)NAN,
+                      pmfmu_status_text(s));
+}
+
+int pmfmu_exit_init(pmfmu *m)
+{
+    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INIT), "exitInitializationMode");
+    if (st != PMFMU_OK) {
+        return st;
+    }
+    if ((st = pmfmu_validate(m, "exitInitializationMode")) != PMFMU_OK) {
+        return pmfmu_base_fail(&m->b);
+    }
+    (void)pm_init(&m->st, &m->p, NULL);
+    m->b.phase = PMFMU_STEP;
+    return PMFMU_OK;
+}
+
+int pmfmu_terminate(pmfmu *m)
+{
+    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_STEP), "terminate");
+    if (st == PMFMU_OK) {
+        m->b.phase = PMFMU_TERMINATED;
+    }
+    return st;
+}
+
+double pmfmu_time_s(const pmfmu *m)
+{
+    return pmfmu_base_time_s(&m->b);
+}
+
+int pmfmu_do_step(pmfmu *m, double t_s, double h_s)
+{
+    int st = pmfmu_base_step_check(&m->b, t_s, h_s);
+    if (st != PMFMU_OK) {
+        return st;
+    }
+    if (m->p_changed && pmfmu_validate(m, "doStep") != PMFMU_OK) {
+        return pmfmu_base_fail(&m->b);
+    }
+    m->last = pm_step(&m->st, &m->p, &m->in, &m->out);
+    m->b.k += 1u;
+    if (m->last != PM_OK) {
+        return pmfmu_logf(&m->b, PMFMU_WARNING,
+                          "doStep at t = %.17g s: %s in the inputs (i_board_A = %g, soc_bat = %g, "
+                          "soc_sc = %g): the requests are NaN, the controller's state is kept",
+                          t_s, pmfmu_status_text(m->last), (double)m->in.i_board_A,
+                          (double)m->in.soc_bat, (double)m->in.soc_sc);
+    }
+    return PMFMU_OK;
+}
+
+static int pmfmu_unknown(const pmfmu *m, const char *function, unsigned vr)
+{
+    return pmfmu_logf(&m->b, PMFMU_ERROR, "%s: no variable of this type has value reference %u",
+                      function, vr);
+}
+
+int pmfmu_get_real(pmfmu *m, unsigned vr, double *v)
+{
+    size_t i = pmfmu_param_index(vr);
+    if (i < (size_t)PM_N_FIELDS) {
+        *v = (double)*pmfmu_field(&m->p, i);
+        return PMFMU_OK;
+    }
+    switch (vr) {
+    case PMFMU_VR_TIME: *v = pmfmu_base_time_s(&m->b); break;
+    case PMFMU_VR_I_BOARD: *v = (double)m->in.i_board_A; break;
+    case PMFMU_VR_SOC_BAT: *v = (double)m->in.soc_bat; break;
+    case PMFMU_VR_SOC_SC: *v = (double)m->in.soc_sc; break;
+    case PMFMU_VR_I_FC: *v = (double)m->out.i_fc_A; break;
+    case PMFMU_VR_I_BAT: *v = (double)m->out.i_bat_A; break;
+    case PMFMU_VR_I_SC: *v = (double)m->out.i_sc_A; break;
+    default: return pmfmu_unknown(m, "getReal", vr);
+    }
+    return PMFMU_OK;
+}
+
+int pmfmu_set_real(pmfmu *m, unsigned vr, double v)
+{
+    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INSTANTIATED) | PMFMU_IN(PMFMU_INIT) |
+                                         PMFMU_IN(PMFMU_STEP),
+                              "setReal");
+    if (st != PMFMU_OK) {
+        return st;
+    }
+    size_t i = pmfmu_param_index(vr);
+    if (i == (size_t)PM_FIELD_TS) {
+        return pmfmu_logf(&m->b, PMFMU_ERROR,
+                          "setReal: ts_s is the FMU's fixed communication step, a constant "
+                          "(expected a new FMU from a parameter file with another ts_s)");
+    }
+    if (i >= (size_t)PM_N_VEC && i < (size_t)PM_N_FIELDS && m->b.phase == PMFMU_STEP) {
+        return pmfmu_logf(&m->b, PMFMU_ERROR,
+                          "setReal: %s is a fixed parameter (expected it set before "
+                          "initialization ends)",
+                          pmfmu_field_names[i]);
+    }
+    if (i < (size_t)PM_N_FIELDS) {
+        *pmfmu_field(&m->p, i) = (pm_real)v;
+        m->p_changed = true;
+        return PMFMU_OK;
+    }
+    switch (vr) {
+    case PMFMU_VR_I_BOARD: m->in.i_board_A = (pm_real)v; break;
+    case PMFMU_VR_SOC_BAT: m->in.soc_bat = (pm_real)v; break;
+    case PMFMU_VR_SOC_SC: m->in.soc_sc = (pm_real)v; break;
+    default: return pmfmu_unknown(m, "setReal (an input or a parameter)", vr);
+    }
+    return PMFMU_OK;
+}
+
+int pmfmu_get_int(pmfmu *m, unsigned vr, int32_t *v)
+{
+    switch (vr) {
+    case PMFMU_VR_MODE: *v = (int32_t)m->out.mode; break;
+    case PMFMU_VR_STATUS: *v = (int32_t)m->last; break;
+    default: return pmfmu_unknown(m, "getInteger", vr);
+    }
+    return PMFMU_OK;
+}
+
+int pmfmu_set_int(pmfmu *m, unsigned vr, int32_t v)
+{
+    (void)v;
+    return pmfmu_unknown(m, "setInteger (the integers are outputs)", vr);
+}
+
+int pmfmu_get_bool(pmfmu *m, unsigned vr, bool *v)
+{
+    if (vr != PMFMU_VR_BAT_SAT) {
+        return pmfmu_unknown(m, "getBoolean", vr);
+    }
+    *v = m->out.bat_saturated;
+    return PMFMU_OK;
+}
+
+int pmfmu_set_bool(pmfmu *m, unsigned vr, bool v)
+{
+    (void)v;
+    return pmfmu_unknown(m, "setBoolean (the boolean is an output)", vr);
+}
+
+int pmfmu_get_string(pmfmu *m, unsigned vr, const char **v)
+{
+    pm_real x;
+    size_t slot;
+    switch (vr) {
+    case PMFMU_VR_X_I_FC: x = m->out.i_fc_A; slot = 0; break;
+    case PMFMU_VR_X_I_BAT: x = m->out.i_bat_A; slot = 1; break;
+    case PMFMU_VR_X_I_SC: x = m->out.i_sc_A; slot = 2; break;
+    default: return pmfmu_unknown(m, "getString", vr);
+    }
+    (void)snprintf(m->exact[slot], sizeof m->exact[slot], "%a", (double)x);
+    *v = m->exact[slot];
+    return PMFMU_OK;
+}
+
+int pmfmu_set_string(pmfmu *m, unsigned vr, const char *v)
+{
+    (void)v;
+    return pmfmu_unknown(m, "setString (the strings are computed)", vr);
+}
+
+int pmfmu_unsupported(pmfmu *m, const char *function)
+{
+    return pmfmu_logf(&m->b, PMFMU_ERROR, "%s: not provided by this FMU (its model description "
+                                          "says so)",
+                      function);
+}
