@@ -124,17 +124,26 @@ $(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -fopenmp $< $(LIBPMOPT) $(LDLIBS) $(LDEXTRA) -o $@
 
+# The FMI project's reference simulator, the independent client of
+# tests/system/test_fmu.c: built from the shared third-party folder beside the
+# repository (its Debian build dependencies are in DEB_PKGS).
+FMUSIM_DIR ?= ../shared/third_party
+FMUSIM     := $(BUILD)/fmusim/fmusim
+$(FMUSIM): | $(DEPS_STAMP)
+	@[ -f $(FMUSIM_DIR)/build-fmusim.sh ] || { echo "fmusim: no $(FMUSIM_DIR)/build-fmusim.sh (expected the shared third-party tools beside the repository; FMUSIM_DIR=DIR names another place)"; exit 1; }
+	@bash $(FMUSIM_DIR)/build-fmusim.sh $(abspath $(@D)) > /dev/null && echo "fmusim: built $@"
+
 # Every test executable runs from the repository root with PMOPT pointing at
 # the program; a failing test stops the run with a non-zero status.
 # The fuzz targets' smoke run (a few seconds each, tests/fuzz/fuzz.mk) is part
 # of 'make test'; 'make asan' runs the suite again without it (the fuzzers
 # are built with the sanitizers already).
 FUZZ_SMOKE ?= fuzz-smoke
-test: all cross layers $(FUZZ_SMOKE)
+test: all cross layers $(FUZZ_SMOKE) $(FMUSIM)
 	@if command -v $(MPICC) >/dev/null 2>&1; then $(MAKE) --no-print-directory mpi || exit 1; fi
 	@pass=0; fail=0; failed=""; for t in $(TESTS); do \
 	  echo "== $$t"; \
-	  if PMOPT=$(abspath $(PMOPT)) PMOPT_MPI=$(abspath $(PMOPT_MPI)) BUILD=$(BUILD) PMOPT_CFLAGS="$(CFLAGS)" $$t; then pass=$$((pass+1)); \
+	  if PMOPT=$(abspath $(PMOPT)) PMOPT_MPI=$(abspath $(PMOPT_MPI)) FMUSIM=$(abspath $(FMUSIM)) BUILD=$(BUILD) PMOPT_CFLAGS="$(CFLAGS)" $$t; then pass=$$((pass+1)); \
 	  else fail=$$((fail+1)); failed="$$failed $$t"; fi; \
 	done; \
 	[ -z "$$failed" ] || echo "failed test programs:$$failed"; \

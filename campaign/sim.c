@@ -257,10 +257,22 @@ pmo_status sim_run(const sim_setup *setup, const design *d, plant_fidelity fidel
             mode_samples[out.mode - 1] += 1;
         }
         if (on_sample != NULL) {
-            sim_sample s = {t_s,      in.i_board_A,  req.i_fc_A,   req.i_bat_A,
-                            req.i_sc_A, soc_bat,     soc_sc,       o.u_bus_min_V,
-                            o.p_fc_W, o.i_fc_src_A,  o.i_bat_src_A, o.i_sc_src_A,
-                            (int)out.mode};
+            sim_sample s = {.t_s = t_s,
+                            .i_board_A = in.i_board_A,
+                            .soc_bat_in = in.soc_bat,
+                            .soc_sc_in = in.soc_sc,
+                            .bat_saturated = out.bat_saturated,
+                            .i_fc_A = req.i_fc_A,
+                            .i_bat_A = req.i_bat_A,
+                            .i_sc_A = req.i_sc_A,
+                            .soc_bat = soc_bat,
+                            .soc_sc = soc_sc,
+                            .u_bus_V = o.u_bus_min_V,
+                            .p_fc_W = o.p_fc_W,
+                            .i_fc_src_A = o.i_fc_src_A,
+                            .i_bat_src_A = o.i_bat_src_A,
+                            .i_sc_src_A = o.i_sc_src_A,
+                            .mode = (int)out.mode};
             on_sample(&s, user);
         }
     }

@@ -69,6 +69,9 @@ void sim_workspace_free(sim_workspace *ws);
 typedef struct sim_sample {
     double t_s;            /* start of the sample */
     double i_board_A;      /* load current at the bus reference */
+    double soc_bat_in;     /* the SoCs the controller read (the plant's at the start) */
+    double soc_sc_in;
+    bool bat_saturated;    /* the controller clipped its battery request */
     double i_fc_A;         /* controller requests, bus side */
     double i_bat_A;
     double i_sc_A;

@@ -17,11 +17,23 @@ typedef struct trace_writer {
     size_t every;   /* write every n-th sample */
     size_t k;
     const cycle *cyc; /* for the speed column */
+    FILE *ctrl;     /* the controller's inputs and requests at every sample, or NULL */
 } trace_writer;
+
+/* The header of DIR/controller.csv: the first four columns are the
+ * controller FMU's inputs under their variable names (an --input-file for
+ * an FMU simulator), the rest what pm_step returned. */
+#define SIMULATE_CTRL_HEADER \
+    "t_s,i_board_A,soc_bat,soc_sc,i_fc_A,i_bat_A,i_sc_A,mode,bat_saturated\n"
 
 static void trace_sample(const sim_sample *s, void *user)
 {
     trace_writer *tw = user;
+    if (tw->ctrl != NULL) {
+        fprintf(tw->ctrl, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", s->t_s,
+                s->i_board_A, s->soc_bat_in, s->soc_sc_in, s->i_fc_A, s->i_bat_A, s->i_sc_A,
+                s->mode, s->bat_saturated ? 1 : 0);
+    }
     if (tw->k++ % tw->every != 0) {
         return;
     }
@@ -64,16 +76,27 @@ pmo_status campaign_simulate(const simulate_request *rq, simulate_result *out, p
         cycle_free(&cyc);
         return pmo_as_input_error(st, err);
     }
-    trace_writer tw = {NULL, 1, 0, &cyc};
-    pmo_atomic_file trace;
+    trace_writer tw = {NULL, 1, 0, &cyc, NULL};
+    pmo_atomic_file trace, ctrl;
     if (rq->out_dir != NULL) {
-        char path[1200];
+        char path[1200], ctrl_path[1200];
         snprintf(path, sizeof path, "%s/trace.csv", rq->out_dir);
+        snprintf(ctrl_path, sizeof ctrl_path, "%s/controller.csv", rq->out_dir);
         if ((st = pmo_mkdir(rq->out_dir, err)) != PMO_OK ||
             (st = pmo_atomic_open(&trace, path, err)) != PMO_OK) {
             veh_demand_free(&load);
             cycle_free(&cyc);
             return st;
+        }
+        if (rq->controller_trace && (st = pmo_atomic_open(&ctrl, ctrl_path, err)) != PMO_OK) {
+            pmo_atomic_abort(&trace);
+            veh_demand_free(&load);
+            cycle_free(&cyc);
+            return st;
+        }
+        if (rq->controller_trace) {
+            tw.ctrl = ctrl.fp;
+            fputs(SIMULATE_CTRL_HEADER, tw.ctrl);
         }
         tw.fp = trace.fp;
         tw.every = (size_t)fmax(1.0, floor(0.1 / cfg->sim.ts_s + 0.5)); /* 10 Hz trace */
@@ -110,6 +133,9 @@ pmo_status campaign_simulate(const simulate_request *rq, simulate_result *out, p
         if (rq->out_dir != NULL) {
             pmo_atomic_abort(&trace);
         }
+        if (tw.ctrl != NULL) {
+            pmo_atomic_abort(&ctrl);
+        }
         char tmp[PMO_ERR_MSG_LEN];
         snprintf(tmp, sizeof tmp, "%s", err != NULL ? err->msg : "");
         return pmo_fail(err, st == PMO_ERR_PARSE || st == PMO_ERR_ARG ? PMO_ERR_SOLVER : st,
@@ -117,6 +143,12 @@ pmo_status campaign_simulate(const simulate_request *rq, simulate_result *out, p
     }
     if (rq->out_dir != NULL) {
         if ((st = pmo_atomic_commit(&trace, err)) != PMO_OK) {
+            if (tw.ctrl != NULL) {
+                pmo_atomic_abort(&ctrl);
+            }
+            return st;
+        }
+        if (tw.ctrl != NULL && (st = pmo_atomic_commit(&ctrl, err)) != PMO_OK) {
             return st;
         }
         pmo_err note;

@@ -9,6 +9,11 @@
  *                       side), mode
  *   DIR/closed_loop.{gp,png}  currents, SoCs and fuel-cell power (figs 20a,
  *                       23, 24)
+ *   DIR/controller.csv  with 'controller_trace', at every sample, exactly
+ *                       ("%.17g"): t_s, i_board_A, soc_bat, soc_sc (what
+ *                       pm_step read: the SoCs at the start of the sample),
+ *                       i_fc_A, i_bat_A, i_sc_A, mode, bat_saturated (what it
+ *                       returned)
  * and the set's charge balance (charge_balance.h): by default on the fast
  * plant, for the charge-corrected fuel of the run (cheap: 12 fast runs);
  * with 'charge_balance' in the requested fidelity, with its points.
@@ -35,6 +40,7 @@ typedef struct simulate_request {
     const char *out_dir;       /* NULL: no trace */
     plant_fidelity fidelity;
     bool charge_balance;       /* the balance in 'fidelity' (else on the fast plant) */
+    bool controller_trace;     /* also DIR/controller.csv (needs out_dir) */
     const char *const *sets;   /* --set overrides of the config (config.h), n_sets of them */
     size_t n_sets;
 } simulate_request;

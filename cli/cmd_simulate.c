@@ -21,13 +21,17 @@ static void simulate_usage(FILE *out)
 {
     fprintf(out,
             "usage: pmopt simulate CONFIG [--params FILE.ini] [--fidelity fast|dynamic]\n"
-            "                      [--cycle FILE.csv] [--out DIR] [--charge-balance]\n"
+            "                      [--cycle FILE.csv] [--out DIR [--controller-trace]]\n"
+            "                      [--charge-balance]\n"
             "                      [--set SECTION.KEY=VALUE]...\n\n"
             "Closed loop of the online controller on the plant and cycle of CONFIG.\n"
             "--params   controller parameter file (default: the built-in non-optimal set,\n"
             "           as in configs/nonoptimal.ini)\n"
             "--fidelity fast (quasi-static converters, default) or dynamic (CVODE, Cuk + PI)\n"
-            "--out DIR  write DIR/trace.csv (every sample) and PNG plots\n"
+            "--out DIR  write DIR/trace.csv (at 10 Hz) and PNG plots\n"
+            "--controller-trace  also DIR/controller.csv: the controller's inputs and requests\n"
+            "           at every sample, exact (%%.17g); its first four columns are the inputs of\n"
+            "           'pmopt fmu''s controller FMU under their variable names\n"
             "--charge-balance  run the set from 12 initial SoCs (battery 0.45, 0.55, 0.65,\n"
             "           0.75 x supercap 0.5, 0.65, 0.8) in the chosen fidelity, regress fuel on\n"
             "           the stored-energy change (SAE J1711 style) and on its battery and\n"
@@ -134,6 +138,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
     const char *params_path = NULL;
     const char *out_dir = NULL;
     bool want_balance = false;
+    bool want_ctrl_trace = false;
     pmopt_cli_sets sets = {{NULL}, 0};
     plant_fidelity fidelity = PLANT_FIDELITY_FAST;
     for (int i = 1; i < argc; ++i) {
@@ -164,6 +169,8 @@ int pmopt_cmd_simulate(int argc, char **argv)
             }
         } else if (strcmp(argv[i], "--charge-balance") == 0) {
             want_balance = true;
+        } else if (strcmp(argv[i], "--controller-trace") == 0) {
+            want_ctrl_trace = true;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             return pmopt_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
         } else if (config_path == NULL) {
@@ -175,6 +182,9 @@ int pmopt_cmd_simulate(int argc, char **argv)
     if (config_path == NULL) {
         return pmopt_cli_usage_error("simulate", "missing CONFIG");
     }
+    if (want_ctrl_trace && out_dir == NULL) {
+        return pmopt_cli_usage_error("simulate", "--controller-trace needs --out DIR");
+    }
 
     simulate_request rq = {.config_path = config_path,
                            .params_path = params_path,
@@ -182,6 +192,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
                            .out_dir = out_dir,
                            .fidelity = fidelity,
                            .charge_balance = want_balance,
+                           .controller_trace = want_ctrl_trace,
                            .sets = sets.v,
                            .n_sets = sets.n};
     simulate_result *out = malloc(sizeof *out);
@@ -202,6 +213,9 @@ int pmopt_cmd_simulate(int argc, char **argv)
             fprintf(stderr, "pmopt simulate: %s\n", out->plot_note);
         }
         printf("trace=%s/trace.csv\n", out_dir);
+        if (want_ctrl_trace) {
+            printf("controller_trace=%s/controller.csv\n", out_dir);
+        }
     }
     free(out);
     return PMOPT_EXIT_OK;

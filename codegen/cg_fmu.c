@@ -143,14 +143,22 @@ static void emit_start(cg_out *o, const cg_fmu_options *opt, const fmu_var *v)
     }
 }
 
+/* Inputs are continuous-time signals that the controller samples at the
+ * start of each step; outputs and locals change only in a step. */
+static const char *variability_of(const fmu_var *v)
+{
+    return v->causality == PMFMU_C_INPUT && v->type == PMFMU_T_REAL ? "continuous" : "discrete";
+}
+
 static void emit_fixed_var(cg_out *o, const cg_fmu_options *opt, const fmu_var *v)
 {
     const bool v3 = opt->fmi_version == 3u;
     const char *initial = v->causality == PMFMU_C_OUTPUT ? " initial=\"exact\"" : "";
     if (v3) {
         cg_emit(o, "    <%s name=\"%s\" valueReference=\"%u\" causality=\"%s\" "
-                   "variability=\"discrete\"%s",
-                type3[v->type], v->name, v->vr, causality_name(v->causality), initial);
+                   "variability=\"%s\"%s",
+                type3[v->type], v->name, v->vr, causality_name(v->causality), variability_of(v),
+                initial);
         emit_start(o, opt, v);
         if (v->unit[0] != '\0' && strcmp(v->unit, "1") != 0) {
             cg_emit(o, " unit=\"%s\"", v->unit);
@@ -163,8 +171,8 @@ static void emit_fixed_var(cg_out *o, const cg_fmu_options *opt, const fmu_var *
     cg_emit(o, "    <ScalarVariable name=\"%s\" valueReference=\"%u\" description=\"", v->name,
             v->vr);
     xml_attr(o, v->desc);
-    cg_emit(o, "\" causality=\"%s\" variability=\"discrete\"%s>\n      <%s", causality_name(v->causality),
-            initial, type2[v->type]);
+    cg_emit(o, "\" causality=\"%s\" variability=\"%s\"%s>\n      <%s",
+            causality_name(v->causality), variability_of(v), initial, type2[v->type]);
     emit_start(o, opt, v);
     if (v->unit[0] != '\0' && strcmp(v->unit, "1") != 0) {
         cg_emit(o, " unit=\"%s\"", v->unit);
@@ -231,7 +239,7 @@ static void emit_cosimulation(cg_out *o, const cg_fmu_options *opt, double ts_s)
         cg_emit(o, "  <CoSimulation modelIdentifier=\"%s\" "
                    "canHandleVariableCommunicationStepSize=\"false\" "
                    "fixedInternalStepSize=\"%.17g\" canBeInstantiatedOnlyOncePerProcess=\"false\" "
-                   "canGetAndSetFMUState=\"false\" canSerializeFMUState=\"false\" "
+                   "canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" "
                    "providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" "
                    "hasEventMode=\"false\" providesIntermediateUpdate=\"false\"/>\n",
                 opt->model_identifier, ts_s);
@@ -241,8 +249,8 @@ static void emit_cosimulation(cg_out *o, const cg_fmu_options *opt, double ts_s)
                "canHandleVariableCommunicationStepSize=\"false\" canInterpolateInputs=\"false\" "
                "maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" "
                "canBeInstantiatedOnlyOncePerProcess=\"false\" "
-               "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"false\" "
-               "canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\">\n"
+               "canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" "
+               "canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\">\n"
                "    <SourceFiles>\n",
             opt->model_identifier);
     for (size_t k = 0; k < opt->n_sources; ++k) {
@@ -289,7 +297,10 @@ pmo_status cg_fmu_write_model_description(FILE *fp, const pm_params *p, const cg
     }
     cg_out o = {fp, false};
     const bool v3 = opt->fmi_version == 3u;
-    const double ts_s = opt->real_bits == 32u ? (double)(float)p->ts_s : p->ts_s;
+    /* the communication step is the file's ts_s in both builds: the master's
+     * clock is binary64 (the float build's controller multiplies its rate
+     * limits by the binary32 rounding, its own business) */
+    const double ts_s = p->ts_s;
     cg_emit(&o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription\n"
                 "  fmiVersion=\"%s\"\n  modelName=\"%s\"\n  %s=\"%s\"\n",
             v3 ? "3.0" : "2.0", opt->model_identifier, v3 ? "instantiationToken" : "guid",
@@ -378,6 +389,8 @@ pmo_status cg_fmu_write_model_header(FILE *fp, const cg_fmu_options *opt, const 
             id, opt->token, id);
     cg_emit(&o, "#define PMFMU_SOC_BAT_START %a\n#define PMFMU_SOC_SC_START %a\n",
             opt->soc_bat_start, opt->soc_sc_start);
+    cg_emit(&o, "#define PMFMU_STEP_S %a /* the communication step, binary64 */\n",
+            opt->step_s);
     cg_emit(&o, "#define PMFMU_FIELD_NAME_LIST");
     for (size_t i = 0; i < PM_N_FIELDS; ++i) {
         cg_emit(&o, " \\\n    \"%s\"%s", pm_field(i)->name, i + 1 < PM_N_FIELDS ? "," : "");

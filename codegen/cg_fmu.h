@@ -53,6 +53,7 @@ typedef struct cg_fmu_options {
     double soc_bat_start;         /* start values of the SoC inputs (the set's [init]) */
     double soc_sc_start;
     double stop_time_s;           /* default experiment's stop time; <= 0: none */
+    double step_s;                /* the communication step: the set's ts_s (binary64) */
     const char *const *sources;   /* the files in sources/ that are compiled, in order */
     size_t n_sources;
     char token[CG_FMU_TOKEN_LEN + 1]; /* filled by cg_fmu_make_token */
@@ -81,7 +82,8 @@ pmo_status cg_fmu_write_build_description(FILE *fp, const cg_fmu_options *o, pmo
 
 /* pmfmu_model.h: includes 'params_header' (the codegen.h header written
  * with symbol o->model_identifier and o->real_bits) and defines
- * PMFMU_MODEL_IDENTIFIER, PMFMU_TOKEN, PMFMU_PARAMS, the start SoCs and
+ * PMFMU_MODEL_IDENTIFIER, PMFMU_TOKEN, PMFMU_PARAMS, the start SoCs, the
+ * communication step PMFMU_STEP_S (o->step_s) and
  * PMFMU_FIELD_NAME_LIST (the field names, for the wrapper's messages). */
 pmo_status cg_fmu_write_model_header(FILE *fp, const cg_fmu_options *o, const char *params_header,
                                      pmo_err *err);

@@ -70,6 +70,16 @@ int pmfmu_set_bool(pmfmu *m, unsigned vr, bool v);
 int pmfmu_get_string(pmfmu *m, unsigned vr, const char **v);
 int pmfmu_set_string(pmfmu *m, unsigned vr, const char *v);
 
+/* FMU state (FMI 2.0 section 2.1.8, FMI 3.0 section 3.2.4): a copy of
+ * everything the instance computes with -- the controller's state, the
+ * working parameters, inputs, outputs, phase and time -- as 'size' bytes
+ * of plain data, tagged with the instantiation token so that a state is
+ * only ever loaded into the FMU that saved it.  The bytes are this
+ * binary's own (not portable to another build). */
+size_t pmfmu_state_size(void);
+int pmfmu_state_save(pmfmu *m, void *buf, size_t size);
+int pmfmu_state_load(pmfmu *m, const void *buf, size_t size);
+
 /* Reports 'msg' as an error of the instance (for functions of the FMI
  * interface that the model does not provide) and returns PMFMU_ERROR. */
 int pmfmu_unsupported(pmfmu *m, const char *function);

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void pmfmu_base_init(pmfmu_base *b, const char *name, pmfmu_log_fn log, void *env, double ts_s)
@@ -80,4 +81,37 @@ int pmfmu_base_fail(pmfmu_base *b)
 {
     b->phase = PMFMU_FAILED;
     return PMFMU_ERROR;
+}
+
+/* The object: its own address first, then the state's bytes. */
+typedef struct pmfmu_state_obj {
+    void *self;
+    unsigned char data[];
+} pmfmu_state_obj;
+
+void *pmfmu_state_obj_new(void)
+{
+    pmfmu_state_obj *o = calloc(1, sizeof *o + pmfmu_state_size());
+    if (o != NULL) {
+        o->self = o;
+    }
+    return o;
+}
+
+void *pmfmu_state_obj_data(void *obj)
+{
+    pmfmu_state_obj *o = obj;
+    return o != NULL ? o->data : NULL;
+}
+
+void pmfmu_state_obj_free(void **ref)
+{
+    if (ref == NULL || *ref == NULL) {
+        return;
+    }
+    /* '*ref' is the object (the standard's call) or, when 'ref' is the
+     * object itself, its 'self' member: the object either way */
+    pmfmu_state_obj *o = *ref;
+    *ref = NULL;
+    free(o);
 }

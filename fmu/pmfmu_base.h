@@ -57,4 +57,14 @@ int pmfmu_base_step_check(const pmfmu_base *b, double t_s, double h_s);
  * only reset or free may follow); returns PMFMU_ERROR. */
 int pmfmu_base_fail(pmfmu_base *b);
 
+/* The FMU state object of the FMI adapters: a header holding its own
+ * address, then pmfmu_state_size() bytes (pmfmu.h).  The header makes
+ * pmfmu_state_obj_free safe also for an importer that passes the state
+ * itself where the standard asks for its address (the FMI reference
+ * simulator fmusim of June 2025 does when it writes or reads a state
+ * file): both arguments then lead to the same object. */
+void *pmfmu_state_obj_new(void);
+void *pmfmu_state_obj_data(void *obj);
+void pmfmu_state_obj_free(void **ref);
+
 #endif /* PMFMU_BASE_H */

@@ -8,8 +8,9 @@
  * (i_board_A, soc_bat, soc_sc: the values at t) and runs one pm_step; the
  * outputs after it are that sample's requests, which the converters hold
  * over [t, t + ts_s).  Before the first step they are pm_init's state: 0 A,
- * mode 0.  The communication step is fixed at the set's ts_s: pm_step's
- * rate limits are per sample, so another step would change the controller.
+ * mode 0.  The communication step is fixed at the set's ts_s (PMFMU_STEP_S,
+ * binary64 in both builds): pm_step's rate limits are per sample, so
+ * another step would change the controller.
  *
  * Parameters.  The PM_N_VEC LUT values and SoC boundaries are tunable (set
  * in initialization or step mode; the set is validated with
@@ -122,7 +123,7 @@ static void pmfmu_start_values(pmfmu *m)
 pmfmu *pmfmu_new(const char *instance_name, const char *token, pmfmu_log_fn log, void *env)
 {
     pmfmu_base probe;
-    pmfmu_base_init(&probe, instance_name, log, env, (double)PMFMU_PARAMS.ts_s);
+    pmfmu_base_init(&probe, instance_name, log, env, PMFMU_STEP_S);
     if (token == NULL || strcmp(token, PMFMU_TOKEN) != 0) {
         (void)pmfmu_logf(&probe, PMFMU_ERROR,
                          "instantiate: token '%s' is not this binary's (expected %s: the model "
@@ -147,7 +148,8 @@ void pmfmu_free(pmfmu *m)
 
 int pmfmu_reset(pmfmu *m)
 {
-    pmfmu_base_init(&m->b, m->b.name, m->b.log, m->b.env, (double)PMFMU_PARAMS.ts_s);
+    pmfmu_base keep = m->b;
+    pmfmu_base_init(&m->b, keep.name, keep.log, keep.env, PMFMU_STEP_S);
     pmfmu_start_values(m);
     return PMFMU_OK;
 }
@@ -338,6 +340,56 @@ int pmfmu_set_string(pmfmu *m, unsigned vr, const char *v)
 {
     (void)v;
     return pmfmu_unknown(m, "setString (the strings are computed)", vr);
+}
+
+/* The saved state: a tag and a copy of the instance. */
+typedef struct pmfmu_state_blob {
+    char tag[64];       /* "pmfmu-state-1 " and the token */
+    struct pmfmu copy;
+} pmfmu_state_blob;
+
+static void pmfmu_state_tag(char *tag, size_t n)
+{
+    (void)snprintf(tag, n, "pmfmu-state-1 %s", PMFMU_TOKEN);
+}
+
+size_t pmfmu_state_size(void)
+{
+    return sizeof(pmfmu_state_blob);
+}
+
+int pmfmu_state_save(pmfmu *m, void *buf, size_t size)
+{
+    if (buf == NULL || size != sizeof(pmfmu_state_blob)) {
+        return pmfmu_logf(&m->b, PMFMU_ERROR, "FMU state: %zu bytes (expected %zu)", size,
+                          sizeof(pmfmu_state_blob));
+    }
+    pmfmu_state_blob *blob = buf;
+    memset(blob, 0, sizeof *blob);
+    pmfmu_state_tag(blob->tag, sizeof blob->tag);
+    blob->copy = *m;
+    blob->copy.b.log = NULL; /* the importer's, not state */
+    blob->copy.b.env = NULL;
+    return PMFMU_OK;
+}
+
+int pmfmu_state_load(pmfmu *m, const void *buf, size_t size)
+{
+    char tag[64];
+    pmfmu_state_tag(tag, sizeof tag);
+    const pmfmu_state_blob *blob = buf;
+    if (buf == NULL || size != sizeof(pmfmu_state_blob) ||
+        strncmp(blob->tag, tag, sizeof tag) != 0) {
+        return pmfmu_logf(&m->b, PMFMU_ERROR, "FMU state: not a state of this FMU (expected "
+                                              "one saved by an instance of token %s)",
+                          PMFMU_TOKEN);
+    }
+    pmfmu_base keep = m->b;
+    *m = blob->copy;
+    m->b.log = keep.log;
+    m->b.env = keep.env;
+    memcpy(m->b.name, keep.name, sizeof m->b.name);
+    return PMFMU_OK;
 }
 
 int pmfmu_unsupported(pmfmu *m, const char *function)

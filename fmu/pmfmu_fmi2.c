@@ -3,9 +3,10 @@
  * Association, "Functional Mock-up Interface for Model Exchange and
  * Co-Simulation", version 2.0, 2014; sections 2.1 and 4) of a pmopt FMU:
  * every function of the standard's common and co-simulation sets, each an
- * adapter onto the model of pmfmu.h.  Functions for what the model
- * description declares absent (FMU state, directional derivatives, input
- * derivatives, asynchronous steps) log and return fmi2Error.
+ * adapter onto the model of pmfmu.h.  The FMU state can be got, set and
+ * serialized (pmfmu_state_*); functions for what the model description
+ * declares absent (directional derivatives, input derivatives,
+ * asynchronous steps) log and return fmi2Error.
  *
  * The types are declared here as the standard defines them for this
  * platform (fmi2TypesPlatform: int for Integer and Boolean, double for
@@ -23,8 +24,10 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "pmfmu.h"
+#include "pmfmu_base.h"
 
 #if defined(PMFMU_WITH_FMI_HEADERS)
 #include "fmi2Functions.h"
@@ -386,47 +389,69 @@ static fmi2Status pmfmu_fmi2_unsupported(fmi2Component c, const char *function)
     return f == NULL ? fmi2Error : pmfmu_fmi2_status(pmfmu_unsupported(f->m, function));
 }
 
+/* An FMU state is a buffer of pmfmu_state_size() bytes. */
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    (void)FMUstate;
-    return pmfmu_fmi2_unsupported(c, "fmi2GetFMUstate");
+    pmfmu_fmi2 *f = c;
+    if (f == NULL || FMUstate == NULL) {
+        return fmi2Error;
+    }
+    if (*FMUstate == NULL && (*FMUstate = pmfmu_state_obj_new()) == NULL) {
+        return fmi2Error;
+    }
+    return pmfmu_fmi2_status(
+        pmfmu_state_save(f->m, pmfmu_state_obj_data(*FMUstate), pmfmu_state_size()));
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    (void)FMUstate;
-    return pmfmu_fmi2_unsupported(c, "fmi2SetFMUstate");
+    pmfmu_fmi2 *f = c;
+    return f == NULL ? fmi2Error
+                     : pmfmu_fmi2_status(pmfmu_state_load(f->m, pmfmu_state_obj_data(FMUstate), pmfmu_state_size()));
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    (void)FMUstate;
-    return pmfmu_fmi2_unsupported(c, "fmi2FreeFMUstate");
+    (void)c;
+    pmfmu_state_obj_free(FMUstate);
+    return fmi2OK;
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
     (void)FMUstate;
-    (void)size;
-    return pmfmu_fmi2_unsupported(c, "fmi2SerializedFMUstateSize");
+    if (c == NULL || size == NULL) {
+        return fmi2Error;
+    }
+    *size = pmfmu_state_size();
+    return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                  fmi2Byte serializedState[], size_t size)
 {
-    (void)FMUstate;
-    (void)serializedState;
-    (void)size;
-    return pmfmu_fmi2_unsupported(c, "fmi2SerializeFMUstate");
+    pmfmu_fmi2 *f = c;
+    if (f == NULL || FMUstate == NULL || serializedState == NULL ||
+        size != pmfmu_state_size()) {
+        return fmi2Error;
+    }
+    memcpy(serializedState, pmfmu_state_obj_data(FMUstate), size);
+    return fmi2OK;
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
                                    size_t size, fmi2FMUstate *FMUstate)
 {
-    (void)serializedState;
-    (void)size;
-    (void)FMUstate;
-    return pmfmu_fmi2_unsupported(c, "fmi2DeSerializeFMUstate");
+    pmfmu_fmi2 *f = c;
+    if (f == NULL || serializedState == NULL || FMUstate == NULL ||
+        size != pmfmu_state_size()) {
+        return fmi2Error;
+    }
+    if (*FMUstate == NULL && (*FMUstate = pmfmu_state_obj_new()) == NULL) {
+        return fmi2Error;
+    }
+    memcpy(pmfmu_state_obj_data(*FMUstate), serializedState, size);
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],

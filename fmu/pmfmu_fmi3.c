@@ -4,9 +4,10 @@
  * 2022; sections 2.3 and 4) of a pmopt FMU: every function of the
  * standard, each an adapter onto the model of pmfmu.h.  The model uses
  * Float64, Int32, Boolean and String variables; the other types, model
- * exchange, scheduled execution, clocks, FMU state, derivatives and
- * configuration mode are declared absent by the model description, and
- * their functions log and return fmi3Error.  Event mode is not provided
+ * exchange, scheduled execution, clocks, derivatives and configuration
+ * mode are declared absent by the model description, and
+ * their functions log and return fmi3Error; the FMU state can be got, set
+ * and serialized (pmfmu_state_*).  Event mode is not provided
  * (hasEventMode="false"): an instantiation that asks for it is refused.
  *
  * The types are declared here as the standard defines them
@@ -21,8 +22,10 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "pmfmu.h"
+#include "pmfmu_base.h"
 
 #if defined(PMFMU_WITH_FMI_HEADERS)
 #include "fmi3Functions.h"
@@ -853,48 +856,11 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
     return pmfmu_fmi3_unsupported(instance, "fmi3GetVariableDependencies");
 }
 
-fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
-{
-    (void)FMUState;
-    return pmfmu_fmi3_unsupported(instance, "fmi3GetFMUState");
-}
 
-fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
-{
-    (void)FMUState;
-    return pmfmu_fmi3_unsupported(instance, "fmi3SetFMUState");
-}
 
-fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
-{
-    (void)FMUState;
-    return pmfmu_fmi3_unsupported(instance, "fmi3FreeFMUState");
-}
 
-fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size)
-{
-    (void)FMUState;
-    (void)size;
-    return pmfmu_fmi3_unsupported(instance, "fmi3SerializedFMUStateSize");
-}
 
-fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
-                                 fmi3Byte serializedState[], size_t size)
-{
-    (void)FMUState;
-    (void)serializedState;
-    (void)size;
-    return pmfmu_fmi3_unsupported(instance, "fmi3SerializeFMUState");
-}
 
-fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[],
-                                   size_t size, fmi3FMUState *FMUState)
-{
-    (void)serializedState;
-    (void)size;
-    (void)FMUState;
-    return pmfmu_fmi3_unsupported(instance, "fmi3DeserializeFMUState");
-}
 
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[],
                                         size_t nUnknowns, const fmi3ValueReference knowns[],
@@ -1136,4 +1102,67 @@ fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference 
     (void)clockReference;
     (void)activationTime;
     return pmfmu_fmi3_unsupported(instance, "fmi3ActivateModelPartition");
+}
+
+/* An FMU state is a buffer of pmfmu_state_size() bytes. */
+fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+{
+    pmfmu_fmi3 *f = instance;
+    if (f == NULL || FMUState == NULL) {
+        return fmi3Error;
+    }
+    if (*FMUState == NULL && (*FMUState = pmfmu_state_obj_new()) == NULL) {
+        return fmi3Error;
+    }
+    return pmfmu_fmi3_status(
+        pmfmu_state_save(f->m, pmfmu_state_obj_data(*FMUState), pmfmu_state_size()));
+}
+
+fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
+{
+    pmfmu_fmi3 *f = instance;
+    return f == NULL ? fmi3Error
+                     : pmfmu_fmi3_status(pmfmu_state_load(f->m, pmfmu_state_obj_data(FMUState), pmfmu_state_size()));
+}
+
+fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+{
+    (void)instance;
+    pmfmu_state_obj_free(FMUState);
+    return fmi3OK;
+}
+
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size)
+{
+    (void)FMUState;
+    if (instance == NULL || size == NULL) {
+        return fmi3Error;
+    }
+    *size = pmfmu_state_size();
+    return fmi3OK;
+}
+
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
+                                 fmi3Byte serializedState[], size_t size)
+{
+    if (instance == NULL || FMUState == NULL || serializedState == NULL ||
+        size != pmfmu_state_size()) {
+        return fmi3Error;
+    }
+    memcpy(serializedState, pmfmu_state_obj_data(FMUState), size);
+    return fmi3OK;
+}
+
+fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[],
+                                   size_t size, fmi3FMUState *FMUState)
+{
+    if (instance == NULL || serializedState == NULL || FMUState == NULL ||
+        size != pmfmu_state_size()) {
+        return fmi3Error;
+    }
+    if (*FMUState == NULL && (*FMUState = pmfmu_state_obj_new()) == NULL) {
+        return fmi3Error;
+    }
+    memcpy(pmfmu_state_obj_data(*FMUState), serializedState, size);
+    return fmi3OK;
 }

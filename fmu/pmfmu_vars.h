@@ -14,9 +14,9 @@
  *                   of parameter set K (0-based; a single-set FMU has set 0)
  *
  * Each X(ID, VR, NAME, TYPE, CAUSALITY, UNIT, DESCRIPTION): TYPE one of
- * PMFMU_T_*, CAUSALITY one of PMFMU_C_*, UNIT "" for none.  Every one of
- * these variables is discrete in time: the controller samples its inputs
- * once per step (see the wrapper's header).
+ * PMFMU_T_*, CAUSALITY one of PMFMU_C_*, UNIT "" for none.  The real
+ * inputs are continuous-time signals that the model samples once, at the
+ * start of each step; everything else changes only in a step.
  *
  * C99, no allocation; only macros.
  */

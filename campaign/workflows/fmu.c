@@ -289,6 +289,7 @@ pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
             .soc_bat_start = j->pf.design.soc_bat_init,
             .soc_sc_start = j->pf.design.soc_sc_init,
             .stop_time_s = rq->stop_time_s,
+            .step_s = j->pf.design.ctrl.ts_s,
             .sources = j->sources,
             .n_sources = j->n_sources,
         };
