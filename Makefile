@@ -60,7 +60,13 @@ CAMP_SRC   := $(wildcard campaign/*.c campaign/workflows/*.c)
 # The sources an FMU is compiled from, embedded in pmopt ('pmopt fmu'):
 # the controller's firmware core and headers and the FMI wrapper of fmu/.
 FMU_SRC    := $(wildcard fmu/*.c fmu/*.h)
-FMU_EMBED  := $(CTRL_CORE_SRC) $(wildcard controller/*.h) $(FMU_SRC)
+# the closed-loop FMU's plant: the fast plant, the vehicle and what they call
+FMU_PLANT  := $(addprefix plant/,plant_fast.c plant_params.c battery.c supercap.c fuelcell.c \
+                dcdc.c rc_branch.c vehicle.c cycle.c plant_fast.h plant_params.h battery.h \
+                supercap.h fuelcell.h dcdc.h rc_branch.h vehicle.h cycle.h) \
+              $(addprefix common/,lut.c pmo_status.c pmo_io.c pmo_util.c lut.h pmo_status.h \
+                pmo_io.h pmo_util.h cfg.h units.h)
+FMU_EMBED  := $(CTRL_CORE_SRC) $(wildcard controller/*.h) $(FMU_SRC) $(FMU_PLANT)
 FMU_GEN    := $(BUILD)/gen/fmu_sources.c
 CLI_SRC    := $(filter-out cli/main.c cli/main_mpi.c,$(wildcard cli/*.c))
 TEST_SRC   := $(wildcard tests/unit/test_*.c tests/system/test_*.c)

@@ -22,17 +22,18 @@ typedef struct trace_writer {
 
 /* The header of DIR/controller.csv: the first four columns are the
  * controller FMU's inputs under their variable names (an --input-file for
- * an FMU simulator), the rest what pm_step returned. */
+ * an FMU simulator), then what pm_step returned, then the cycle's speed at
+ * the sample's start (the closed-loop FMU's input). */
 #define SIMULATE_CTRL_HEADER \
-    "t_s,i_board_A,soc_bat,soc_sc,i_fc_A,i_bat_A,i_sc_A,mode,bat_saturated\n"
+    "t_s,i_board_A,soc_bat,soc_sc,i_fc_A,i_bat_A,i_sc_A,mode,bat_saturated,v_mps\n"
 
 static void trace_sample(const sim_sample *s, void *user)
 {
     trace_writer *tw = user;
     if (tw->ctrl != NULL) {
-        fprintf(tw->ctrl, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", s->t_s,
+        fprintf(tw->ctrl, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g\n", s->t_s,
                 s->i_board_A, s->soc_bat_in, s->soc_sc_in, s->i_fc_A, s->i_bat_A, s->i_sc_A,
-                s->mode, s->bat_saturated ? 1 : 0);
+                s->mode, s->bat_saturated ? 1 : 0, cycle_speed_mps(tw->cyc, s->t_s));
     }
     if (tw->k++ % tw->every != 0) {
         return;

@@ -13,7 +13,7 @@
  *                       ("%.17g"): t_s, i_board_A, soc_bat, soc_sc (what
  *                       pm_step read: the SoCs at the start of the sample),
  *                       i_fc_A, i_bat_A, i_sc_A, mode, bat_saturated (what it
- *                       returned)
+ *                       returned), v_mps (the cycle's speed at the sample's start)
  * and the set's charge balance (charge_balance.h): by default on the fast
  * plant, for the charge-corrected fuel of the run (cheap: 12 fast runs);
  * with 'charge_balance' in the requested fidelity, with its points.

@@ -32,8 +32,9 @@ static uint64_t fnv_text(uint64_t h, const char *s)
 void cg_fmu_make_token(cg_fmu_options *o, const pm_params *p)
 {
     uint64_t a = cg_checksum_real(p, o->real_bits);
-    char v[32];
-    snprintf(v, sizeof v, "fmi%u real%u", o->fmi_version, o->real_bits);
+    char v[64];
+    snprintf(v, sizeof v, "fmi%u real%u kind%d config%016llx", o->fmi_version, o->real_bits,
+             (int)o->kind, (unsigned long long)o->config_hash);
     a = fnv_text(a, v);
     a = fnv_text(a, o->model_identifier != NULL ? o->model_identifier : "");
     uint64_t b = fnv_text(PMO_FNV1A64_INIT, o->generator != NULL ? o->generator : "");
@@ -84,10 +85,18 @@ static void emit_description(cg_out *o, const cg_fmu_options *opt)
 {
     char hash[32];
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)opt->params_hash);
-    cg_emit(o, "  description=\"pmopt controller FMU: the rule-based online power management of "
-               "Moulik and Soeffker (Energies 2016), controller/ built with the generated header; "
-               "%s build; parameter set ",
-            opt->real_bits == 32u ? "binary32 (float)" : "binary64 (double)");
+    if (opt->kind == CG_FMU_LOOP) {
+        cg_emit(o, "  description=\"pmopt closed-loop FMU: backward vehicle, the rule-based online "
+                   "power management of Moulik and Soeffker (Energies 2016) and the fast plant "
+                   "of configuration ");
+        xml_attr(o, opt->config_name);
+        cg_emit(o, " (FNV-1a 64 %016llx); parameter set ", (unsigned long long)opt->config_hash);
+    } else {
+        cg_emit(o, "  description=\"pmopt controller FMU: the rule-based online power management "
+                   "of Moulik and Soeffker (Energies 2016), controller/ built with the generated "
+                   "header; %s build; parameter set ",
+                opt->real_bits == 32u ? "binary32 (float)" : "binary64 (double)");
+    }
     xml_attr(o, opt->params_name);
     cg_emit(o, " (FNV-1a 64 %s), provenance: ", hash);
     xml_attr(o, opt->provenance != NULL && opt->provenance[0] != '\0' ? opt->provenance
@@ -108,7 +117,18 @@ typedef struct fmu_var {
 
 #define CG_AS_FMU_VAR(id, vr, name, type, caus, unit, desc) {vr, name, type, caus, unit, desc},
 static const fmu_var ctrl_vars[] = {PMFMU_CTRL_VARS(CG_AS_FMU_VAR)};
-#define CG_N_CTRL_VARS (sizeof ctrl_vars / sizeof ctrl_vars[0])
+static const fmu_var loop_vars[] = {PMFMU_LOOP_VARS(CG_AS_FMU_VAR)};
+
+/* The fixed variables of the model kind. */
+static const fmu_var *kind_vars(const cg_fmu_options *o, size_t *n)
+{
+    if (o->kind == CG_FMU_LOOP) {
+        *n = sizeof loop_vars / sizeof loop_vars[0];
+        return loop_vars;
+    }
+    *n = sizeof ctrl_vars / sizeof ctrl_vars[0];
+    return ctrl_vars;
+}
 
 static const char *causality_name(int c)
 {
@@ -126,12 +146,20 @@ static void emit_start(cg_out *o, const cg_fmu_options *opt, const fmu_var *v)
         return;
     }
     double start = 0.0;
-    if (v->vr == PMFMU_VR_SOC_BAT) {
+    if (opt->kind == CG_FMU_LOOP) {
+        if (v->vr == PMFMU_VR_L_SOC_BAT) {
+            start = opt->soc_bat_start;
+        } else if (v->vr == PMFMU_VR_L_SOC_SC) {
+            start = opt->soc_sc_start;
+        } else if (v->vr == PMFMU_VR_L_GRADE) {
+            start = opt->grade_start;
+        }
+    } else if (v->vr == PMFMU_VR_SOC_BAT) {
         start = opt->soc_bat_start;
     } else if (v->vr == PMFMU_VR_SOC_SC) {
         start = opt->soc_sc_start;
     }
-    if (opt->real_bits == 32u) {
+    if (opt->real_bits == 32u && opt->kind == CG_FMU_CTRL) {
         start = (double)(float)start;
     }
     if (v->type == PMFMU_T_BOOL) {
@@ -223,6 +251,23 @@ static void emit_param(cg_out *o, const cg_fmu_options *opt, const pm_params *p,
     }
 }
 
+/* An initial SoC of the closed loop: a fixed parameter in [0, 1]. */
+static void emit_soc0(cg_out *o, const cg_fmu_options *opt, unsigned vr, const char *name,
+                      double start, const char *desc)
+{
+    if (opt->fmi_version == 3u) {
+        cg_emit(o, "    <Float64 name=\"%s\" valueReference=\"%u\" causality=\"parameter\" "
+                   "variability=\"fixed\" start=\"%.17g\" min=\"0\" max=\"1\" "
+                   "description=\"%s\"/>\n",
+                name, vr, start, desc);
+        return;
+    }
+    cg_emit(o, "    <ScalarVariable name=\"%s\" valueReference=\"%u\" causality=\"parameter\" "
+               "variability=\"fixed\" description=\"%s\">\n      <Real start=\"%.17g\" "
+               "min=\"0\" max=\"1\"/>\n    </ScalarVariable>\n",
+            name, vr, desc, start);
+}
+
 static void emit_units(cg_out *o)
 {
     cg_emit(o, "  <UnitDefinitions>\n"
@@ -230,6 +275,8 @@ static void emit_units(cg_out *o)
                "    <Unit name=\"A/s\"><BaseUnit s=\"-1\" A=\"1\"/></Unit>\n"
                "    <Unit name=\"m/s\"><BaseUnit m=\"1\" s=\"-1\"/></Unit>\n"
                "    <Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>\n"
+               "    <Unit name=\"kJ\"><BaseUnit kg=\"1\" m=\"2\" s=\"-2\" factor=\"1000\"/></Unit>\n"
+               "    <Unit name=\"g\"><BaseUnit kg=\"1\" factor=\"0.001\"/></Unit>\n"
                "  </UnitDefinitions>\n");
 }
 
@@ -324,20 +371,28 @@ pmo_status cg_fmu_write_model_description(FILE *fp, const pm_params *p, const cg
                     "variability=\"continuous\" unit=\"s\" description=\"simulation time\"/>\n",
                 PMFMU_VR_TIME);
     }
-    for (size_t k = 0; k < CG_N_CTRL_VARS; ++k) {
-        emit_fixed_var(&o, opt, &ctrl_vars[k]);
+    size_t n_vars = 0;
+    const fmu_var *vars = kind_vars(opt, &n_vars);
+    for (size_t k = 0; k < n_vars; ++k) {
+        emit_fixed_var(&o, opt, &vars[k]);
     }
     for (size_t i = 0; i < PM_N_FIELDS; ++i) {
         emit_param(&o, opt, p, i);
     }
+    if (opt->kind == CG_FMU_LOOP) {
+        emit_soc0(&o, opt, PMFMU_VR_L_SOC_BAT0, "soc_bat_init", opt->soc_bat_start,
+                  "battery state of charge at the start, fraction");
+        emit_soc0(&o, opt, PMFMU_VR_L_SOC_SC0, "soc_sc_init", opt->soc_sc_start,
+                  "supercapacitor state of charge at the start, fraction");
+    }
     cg_emit(&o, "  </ModelVariables>\n  <ModelStructure>\n%s", v3 ? "" : "    <Outputs>\n");
     /* outputs change only in a step: no direct feedthrough at a communication point */
-    for (size_t k = 0; k < CG_N_CTRL_VARS; ++k) {
-        if (ctrl_vars[k].causality != PMFMU_C_OUTPUT) {
+    for (size_t k = 0; k < n_vars; ++k) {
+        if (vars[k].causality != PMFMU_C_OUTPUT) {
             continue;
         }
         if (v3) {
-            cg_emit(&o, "    <Output valueReference=\"%u\" dependencies=\"\"/>\n", ctrl_vars[k].vr);
+            cg_emit(&o, "    <Output valueReference=\"%u\" dependencies=\"\"/>\n", vars[k].vr);
         } else {
             cg_emit(&o, "      <Unknown index=\"%zu\" dependencies=\"\"/>\n", k + 1u);
         }
@@ -354,19 +409,36 @@ pmo_status cg_fmu_write_build_description(FILE *fp, const cg_fmu_options *opt, p
     cg_out o = {fp, false};
     cg_emit(&o, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                 "<fmiBuildDescription fmiVersion=\"3.0\">\n"
-                "  <BuildConfiguration modelIdentifier=\"%s\" description=\"the controller's "
-                "firmware core and the FMI wrapper, C99, no -ffast-math\">\n"
-                "    <SourceFileSet language=\"C99\">\n",
-                opt->model_identifier);
-    for (size_t k = 0; k < opt->n_sources; ++k) {
-        cg_emit(&o, "      <SourceFile name=\"%s\"/>\n", opt->sources[k]);
+                "  <BuildConfiguration modelIdentifier=\"%s\" description=\"%s, no "
+                "-ffast-math\">\n",
+                opt->model_identifier,
+                opt->kind == CG_FMU_LOOP ? "the controller's firmware core (C99), the vehicle "
+                                           "and fast plant (C11) and the FMI wrapper"
+                                         : "the controller's firmware core and the FMI wrapper, "
+                                           "C99");
+    for (int c11 = 0; c11 <= 1; ++c11) {
+        bool any = false;
+        for (size_t k = 0; k < opt->n_sources; ++k) {
+            bool is_c11 = opt->source_c11 != NULL && opt->source_c11[k];
+            if (is_c11 != (c11 == 1)) {
+                continue;
+            }
+            if (!any) {
+                cg_emit(&o, "    <SourceFileSet language=\"%s\">\n", c11 ? "C11" : "C99");
+                any = true;
+            }
+            cg_emit(&o, "      <SourceFile name=\"%s\"/>\n", opt->sources[k]);
+        }
+        if (!any) {
+            continue;
+        }
+        cg_emit(&o, "      <PreprocessorDefinition name=\"PM_FIRMWARE_ONLY\"/>\n");
+        if (opt->real_bits == 32u) {
+            cg_emit(&o, "      <PreprocessorDefinition name=\"PM_REAL_FLOAT\"/>\n");
+        }
+        cg_emit(&o, "      <IncludeDirectory name=\".\"/>\n    </SourceFileSet>\n");
     }
-    cg_emit(&o, "      <PreprocessorDefinition name=\"PM_FIRMWARE_ONLY\"/>\n");
-    if (opt->real_bits == 32u) {
-        cg_emit(&o, "      <PreprocessorDefinition name=\"PM_REAL_FLOAT\"/>\n");
-    }
-    cg_emit(&o, "      <IncludeDirectory name=\".\"/>\n    </SourceFileSet>\n"
-                "  </BuildConfiguration>\n</fmiBuildDescription>\n");
+    cg_emit(&o, "  </BuildConfiguration>\n</fmiBuildDescription>\n");
     return o.failed ? pmo_fail(err, PMO_ERR_IO, "build description: write failed") : PMO_OK;
 }
 
@@ -397,4 +469,33 @@ pmo_status cg_fmu_write_model_header(FILE *fp, const cg_fmu_options *opt, const 
     }
     cg_emit(&o, "\n\n#endif /* PMFMU_MODEL_H */\n");
     return o.failed ? pmo_fail(err, PMO_ERR_IO, "model header: write failed") : PMO_OK;
+}
+
+pmo_status cg_fmu_write_plant_header(FILE *fp, const cg_fmu_image *images, size_t n,
+                                     pmo_err *err)
+{
+    if (fp == NULL || images == NULL) {
+        return pmo_fail(err, PMO_ERR_ARG, "plant header: bad arguments");
+    }
+    cg_out o = {fp, false};
+    cg_emit(&o, "/*\n * pmfmu_plant.h -- the closed loop's plant and vehicle parameters as the\n"
+                " * bytes of their structs, as pmopt validated them (x86-64 layout).  Written\n"
+                " * by pmopt fmu; do not edit.\n */\n#ifndef PMFMU_PLANT_H\n#define PMFMU_PLANT_H\n\n"
+                "#include \"plant_params.h\"\n#include \"vehicle.h\"\n\n"
+                "#if !(defined(__x86_64__) && defined(__linux__))\n"
+                "#error \"the parameter images are in the x86-64 Linux layout (expected that "
+                "platform)\"\n#endif\n\n");
+    for (size_t k = 0; k < n; ++k) {
+        const cg_fmu_image *im = &images[k];
+        cg_emit(&o, "_Static_assert(sizeof(%s) == %zuu, \"%s: another layout than pmopt's\");\n",
+                im->type, im->size, im->type);
+        cg_emit(&o, "static const unsigned char %s[%zu] = {", im->name, im->size);
+        const unsigned char *b = im->bytes;
+        for (size_t i = 0; i < im->size; ++i) {
+            cg_emit(&o, "%s0x%02x,", i % 16u == 0u ? "\n    " : " ", b[i]);
+        }
+        cg_emit(&o, "\n};\n\n");
+    }
+    cg_emit(&o, "#endif /* PMFMU_PLANT_H */\n");
+    return o.failed ? pmo_fail(err, PMO_ERR_IO, "plant header: write failed") : PMO_OK;
 }

@@ -42,7 +42,13 @@
 #define CG_FMU_ID_MAX 48
 #define CG_FMU_TOKEN_LEN 39 /* "{8-4-4-4-12}" */
 
+/* The model inside: the controller alone, or the closed loop (vehicle,
+ * controller, fast plant: the variables of PMFMU_LOOP_VARS and the initial
+ * SoCs as fixed parameters). */
+typedef enum cg_fmu_kind { CG_FMU_CTRL = 0, CG_FMU_LOOP = 1 } cg_fmu_kind;
+
 typedef struct cg_fmu_options {
+    cg_fmu_kind kind;
     const char *model_identifier; /* C identifier: the binary's name and the codegen symbol */
     unsigned fmi_version;         /* 2 or 3 */
     unsigned real_bits;           /* 64 (double build) or 32 (float build) */
@@ -54,7 +60,11 @@ typedef struct cg_fmu_options {
     double soc_sc_start;
     double stop_time_s;           /* default experiment's stop time; <= 0: none */
     double step_s;                /* the communication step: the set's ts_s (binary64) */
+    const char *config_name;      /* CG_FMU_LOOP: the configuration's name and hash */
+    uint64_t config_hash;
+    double grade_start;           /* CG_FMU_LOOP: the grade input's start (the config's) */
     const char *const *sources;   /* the files in sources/ that are compiled, in order */
+    const bool *source_c11;       /* each one's language: C11 (true) or C99 */
     size_t n_sources;
     char token[CG_FMU_TOKEN_LEN + 1]; /* filled by cg_fmu_make_token */
 } cg_fmu_options;
@@ -76,7 +86,8 @@ pmo_status cg_fmu_write_model_description(FILE *fp, const pm_params *p, const cg
                                           pmo_err *err);
 
 /* sources/buildDescription.xml (FMI 3.0 section 2.5.1): one
- * BuildConfiguration of the C99 sources with the preprocessor definitions
+ * BuildConfiguration with a SourceFileSet per language (the C99 sources,
+ * and the closed loop's C11 ones), each with the preprocessor definitions
  * of the build (PM_FIRMWARE_ONLY, and PM_REAL_FLOAT for the float build). */
 pmo_status cg_fmu_write_build_description(FILE *fp, const cg_fmu_options *o, pmo_err *err);
 
@@ -86,6 +97,20 @@ pmo_status cg_fmu_write_build_description(FILE *fp, const cg_fmu_options *o, pmo
  * communication step PMFMU_STEP_S (o->step_s) and
  * PMFMU_FIELD_NAME_LIST (the field names, for the wrapper's messages). */
 pmo_status cg_fmu_write_model_header(FILE *fp, const cg_fmu_options *o, const char *params_header,
+                                     pmo_err *err);
+
+/* One struct as bytes, for the closed loop's pmfmu_plant.h. */
+typedef struct cg_fmu_image {
+    const char *type;   /* its C type, e.g. "plant_params" */
+    const char *name;   /* the array's name */
+    const void *bytes;
+    size_t size;        /* sizeof the type */
+} cg_fmu_image;
+
+/* pmfmu_plant.h: each image as 'static const unsigned char NAME[SIZE]',
+ * with a static assertion of the type's size and an '#error' on another
+ * platform than x86-64 Linux (the layout the bytes are in). */
+pmo_status cg_fmu_write_plant_header(FILE *fp, const cg_fmu_image *images, size_t n,
                                      pmo_err *err);
 
 #endif /* CG_FMU_H */

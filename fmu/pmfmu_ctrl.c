@@ -12,14 +12,9 @@
  * binary64 in both builds): pm_step's rate limits are per sample, so
  * another step would change the controller.
  *
- * Parameters.  The PM_N_VEC LUT values and SoC boundaries are tunable (set
- * in initialization or step mode; the set is validated with
- * pm_params_validate when the next step starts, and an invalid set is an
- * error naming the field); i_deadband_A, i_hyst_A and soc_hyst are fixed
- * (before initialization ends); ts_s is a constant (the step).  Values are
- * stored as pm_real: in the float build (PM_REAL_FLOAT) a value set is
- * rounded to binary32, as the float build's header rounds it, and every
- * output is a binary32 value widened exactly.
+ * Parameters: the set's fields, tunable, fixed or constant (pmfmu_pset.h).
+ * In the float build (PM_REAL_FLOAT) every output is a binary32 value
+ * widened exactly.
  */
 #include "pmfmu.h"
 
@@ -31,9 +26,8 @@
 #include "pm_core.h"
 #include "pmfmu_base.h"
 #include "pmfmu_model.h"
+#include "pmfmu_pset.h"
 #include "pmfmu_vars.h"
-
-#define PMFMU_N_ROW_FIELDS ((size_t)PM_N_MODES * (size_t)PM_ROW_WIDTH)
 
 struct pmfmu {
     pmfmu_base b;
@@ -46,15 +40,6 @@ struct pmfmu {
     char exact[3][48];    /* the requests as "%a" */
 };
 
-static const char *const pmfmu_field_names[PM_N_FIELDS] = {PMFMU_FIELD_NAME_LIST};
-
-static const char *pmfmu_status_text(pm_status s)
-{
-#define PMFMU_AS_STATUS_TEXT(name, text) text,
-    static const char *const texts[PM_STATUS_COUNT] = {PM_STATUS_LIST(PMFMU_AS_STATUS_TEXT)};
-    return (unsigned)s < (unsigned)PM_STATUS_COUNT ? texts[s] : "unknown status";
-}
-
 const char *pmfmu_model_identifier(void)
 {
     return PMFMU_MODEL_IDENTIFIER;
@@ -63,48 +48,6 @@ const char *pmfmu_model_identifier(void)
 const char *pmfmu_token(void)
 {
     return PMFMU_TOKEN;
-}
-
-/* Field i of pm_core.h's flat view (row fields mode by mode, then the
- * boundaries, then the settings); NULL for a bad index. */
-static pm_real *pmfmu_field(pm_params *p, size_t i)
-{
-    pm_real *v = NULL;
-    if (i < PMFMU_N_ROW_FIELDS) {
-        pm_row *r = &p->rows[i / (size_t)PM_ROW_WIDTH];
-        switch (i % (size_t)PM_ROW_WIDTH) {
-        case PM_COL_I_FCIN: v = &r->i_fcin_A; break;
-        case PM_COL_POWERSPLIT: v = &r->powersplit; break;
-        case PM_COL_I_BAT_MAX: v = &r->i_bat_max_A; break;
-        case PM_COL_I_BAT_MIN: v = &r->i_bat_min_A; break;
-        case PM_COL_RATELIMIT_FC: v = &r->ratelimit_fc_Aps; break;
-        default: v = &r->ratelimit_bat_Aps; break;
-        }
-        return v;
-    }
-    switch (i) {
-    case PM_FIELD_B_MIN: v = &p->b_min; break;
-    case PM_FIELD_B_MAX: v = &p->b_max; break;
-    case PM_FIELD_SC_MIN: v = &p->sc_min; break;
-    case PM_FIELD_SC_MAX: v = &p->sc_max; break;
-    case PM_FIELD_SC_OPT_LOW: v = &p->sc_opt_low; break;
-    case PM_FIELD_SC_OPT_HIGH: v = &p->sc_opt_high; break;
-    case PM_FIELD_TS: v = &p->ts_s; break;
-    case PM_FIELD_DEADBAND: v = &p->i_deadband_A; break;
-    case PM_FIELD_HYST_I: v = &p->i_hyst_A; break;
-    case PM_FIELD_HYST_SOC: v = &p->soc_hyst; break;
-    default: break;
-    }
-    return v;
-}
-
-/* The parameter field a value reference names, or PM_N_FIELDS. */
-static size_t pmfmu_param_index(unsigned vr)
-{
-    if (vr >= PMFMU_VR_SET(0) && vr - PMFMU_VR_SET(0) < (unsigned)PM_N_FIELDS) {
-        return (size_t)(vr - PMFMU_VR_SET(0));
-    }
-    return (size_t)PM_N_FIELDS;
 }
 
 static void pmfmu_start_values(pmfmu *m)
@@ -164,30 +107,14 @@ int pmfmu_enter_init(pmfmu *m, double t_start_s)
     return st;
 }
 
-/* pm_params_validate on the working set, the offending field named. */
-static int pmfmu_validate(pmfmu *m, const char *function)
-{
-    size_t bad = (size_t)PM_N_FIELDS;
-    pm_status s = pm_params_validate(&m->p, &bad);
-    if (s == PM_OK) {
-        m->p_changed = false;
-        return PMFMU_OK;
-    }
-    return pmfmu_logf(&m->b, PMFMU_ERROR,
-                      "%s: parameter %s = %.17g: %s (expected a set that pm_params_validate "
-                      "accepts)",
-                      function, bad < (size_t)PM_N_FIELDS ? pmfmu_field_names[bad] : "?",
-                      bad < (size_t)PM_N_FIELDS ? (double)*pmfmu_field(&m->p, bad) : (double)NAN,
-                      pmfmu_status_text(s));
-}
-
 int pmfmu_exit_init(pmfmu *m)
 {
     int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INIT), "exitInitializationMode");
     if (st != PMFMU_OK) {
         return st;
     }
-    if ((st = pmfmu_validate(m, "exitInitializationMode")) != PMFMU_OK) {
+    if ((st = pmfmu_pset_validate(&m->b, &m->p, &m->p_changed, "exitInitializationMode")) !=
+        PMFMU_OK) {
         return pmfmu_base_fail(&m->b);
     }
     (void)pm_init(&m->st, &m->p, NULL);
@@ -215,7 +142,8 @@ int pmfmu_do_step(pmfmu *m, double t_s, double h_s)
     if (st != PMFMU_OK) {
         return st;
     }
-    if (m->p_changed && pmfmu_validate(m, "doStep") != PMFMU_OK) {
+    if (m->p_changed &&
+        pmfmu_pset_validate(&m->b, &m->p, &m->p_changed, "doStep") != PMFMU_OK) {
         return pmfmu_base_fail(&m->b);
     }
     m->last = pm_step(&m->st, &m->p, &m->in, &m->out);
@@ -224,7 +152,7 @@ int pmfmu_do_step(pmfmu *m, double t_s, double h_s)
         return pmfmu_logf(&m->b, PMFMU_WARNING,
                           "doStep at t = %.17g s: %s in the inputs (i_board_A = %g, soc_bat = %g, "
                           "soc_sc = %g): the requests are NaN, the controller's state is kept",
-                          t_s, pmfmu_status_text(m->last), (double)m->in.i_board_A,
+                          t_s, pmfmu_pm_status_text(m->last), (double)m->in.i_board_A,
                           (double)m->in.soc_bat, (double)m->in.soc_sc);
     }
     return PMFMU_OK;
@@ -238,9 +166,9 @@ static int pmfmu_unknown(const pmfmu *m, const char *function, unsigned vr)
 
 int pmfmu_get_real(pmfmu *m, unsigned vr, double *v)
 {
-    size_t i = pmfmu_param_index(vr);
+    size_t i = pmfmu_pset_index(vr);
     if (i < (size_t)PM_N_FIELDS) {
-        *v = (double)*pmfmu_field(&m->p, i);
+        *v = (double)*pmfmu_pset_field(&m->p, i);
         return PMFMU_OK;
     }
     switch (vr) {
@@ -264,22 +192,9 @@ int pmfmu_set_real(pmfmu *m, unsigned vr, double v)
     if (st != PMFMU_OK) {
         return st;
     }
-    size_t i = pmfmu_param_index(vr);
-    if (i == (size_t)PM_FIELD_TS) {
-        return pmfmu_logf(&m->b, PMFMU_ERROR,
-                          "setReal: ts_s is the FMU's fixed communication step, a constant "
-                          "(expected a new FMU from a parameter file with another ts_s)");
-    }
-    if (i >= (size_t)PM_N_VEC && i < (size_t)PM_N_FIELDS && m->b.phase == PMFMU_STEP) {
-        return pmfmu_logf(&m->b, PMFMU_ERROR,
-                          "setReal: %s is a fixed parameter (expected it set before "
-                          "initialization ends)",
-                          pmfmu_field_names[i]);
-    }
+    size_t i = pmfmu_pset_index(vr);
     if (i < (size_t)PM_N_FIELDS) {
-        *pmfmu_field(&m->p, i) = (pm_real)v;
-        m->p_changed = true;
-        return PMFMU_OK;
+        return pmfmu_pset_set(&m->b, &m->p, &m->p_changed, i, v);
     }
     switch (vr) {
     case PMFMU_VR_I_BOARD: m->in.i_board_A = (pm_real)v; break;

@@ -21,19 +21,42 @@
 #include "params_io.h"
 #include "pmo_version.h"
 
-/* The sources of the controller FMU, in compile order (the .c files) and
- * the headers they include.  The firmware core is Makefile's CTRL_CORE_SRC
- * for one set. */
-static const char *const ctrl_c_sources[] = {"pm_ctrl.c",   "pm_modes.c",   "pm_valid.c",
-                                             "pmfmu_base.c", "pmfmu_ctrl.c", NULL};
+/* The sources of an FMU: the firmware core (Makefile's CTRL_CORE_SRC for
+ * one set) and the wrapper, C99; for the closed loop also the fast plant
+ * and the vehicle with what they call of common/, C11; and the headers
+ * they include. */
+typedef struct fmu_src {
+    const char *name;
+    bool c11; /* compiled with -std=c11 (else -std=c99) */
+} fmu_src;
+
+static const fmu_src ctrl_sources[] = {
+    {"pm_ctrl.c", false},    {"pm_modes.c", false},   {"pm_valid.c", false},
+    {"pmfmu_base.c", false}, {"pmfmu_pset.c", false}, {"pmfmu_ctrl.c", false},
+};
+static const fmu_src loop_sources[] = {
+    {"pm_ctrl.c", false},    {"pm_modes.c", false},   {"pm_valid.c", false},
+    {"pmfmu_base.c", false}, {"pmfmu_pset.c", false}, {"pmfmu_loop.c", true},
+    {"plant_fast.c", true},  {"plant_params.c", true}, {"battery.c", true},
+    {"supercap.c", true},    {"fuelcell.c", true},    {"dcdc.c", true},
+    {"rc_branch.c", true},   {"vehicle.c", true},     {"cycle.c", true},
+    {"lut.c", true},         {"pmo_status.c", true},  {"pmo_io.c", true},
+    {"pmo_util.c", true},
+};
 static const char *const ctrl_headers[] = {"pm.h",         "pm_core.h",    "pm_meta.h",
-                                           "pmfmu.h",      "pmfmu_base.h", "pmfmu_vars.h"};
+                                           "pmfmu.h",      "pmfmu_base.h", "pmfmu_pset.h",
+                                           "pmfmu_vars.h"};
+static const char *const loop_headers[] = {
+    "plant_fast.h", "plant_params.h", "battery.h", "supercap.h",  "fuelcell.h", "dcdc.h",
+    "rc_branch.h",  "vehicle.h",      "cycle.h",   "lut.h",       "pmo_status.h", "pmo_io.h",
+    "pmo_util.h",   "cfg.h",          "units.h"};
 
 #define FMU_PARAMS_HEADER "pmfmu_params.h"
 #define FMU_MODEL_HEADER "pmfmu_model.h"
-#define FMU_MAX_SOURCES 8
-#define FMU_MAX_ENTRIES 24
-#define FMU_MAX_ARGS 24
+#define FMU_PLANT_HEADER "pmfmu_plant.h"
+#define FMU_MAX_SOURCES 32
+#define FMU_MAX_ENTRIES 64
+#define FMU_MAX_ARGS 48
 
 /* What one build stages and zips. */
 typedef struct fmu_job {
@@ -44,7 +67,9 @@ typedef struct fmu_job {
     pmopt_params_file pf;
     uint64_t params_hash;
     const char *sources[FMU_MAX_SOURCES]; /* the .c files compiled */
+    bool source_c11[FMU_MAX_SOURCES];
     size_t n_sources;
+    pmopt_config *cfg;                    /* the closed loop's configuration, or NULL */
     const char *entries[FMU_MAX_ENTRIES]; /* the archive's files */
     char entry_text[FMU_MAX_ENTRIES][192];
     size_t n_entries;
@@ -77,6 +102,40 @@ static void add_entry(fmu_job *j, const char *fmt, const char *a, const char *b)
     j->n_entries++;
 }
 
+/* The parameter set (and for the closed loop the configuration), read
+ * and checked. */
+static pmo_status fmu_read_set(fmu_job *j, pmo_err *err)
+{
+    const fmu_request *rq = j->rq;
+    pmo_status st;
+    if (rq->config_path == NULL) {
+        if ((st = pmopt_params_read(rq->params_path, NULL, &j->pf, err)) != PMO_OK ||
+            (st = pmopt_config_file_hash(rq->params_path, &j->params_hash, err)) != PMO_OK) {
+            return pmo_as_input_error(st, err);
+        }
+        return PMO_OK;
+    }
+    if (rq->real_bits != 64u) {
+        return pmo_fail(err, PMO_ERR_ARG, "--plant: the closed loop has the double build only "
+                                          "(expected no --real float)");
+    }
+    j->cfg = calloc(1, sizeof *j->cfg);
+    if (j->cfg == NULL) {
+        return pmo_fail(err, PMO_ERR_NOMEM, "fmu: out of memory");
+    }
+    if ((st = pmopt_config_load_set(rq->config_path, rq->sets, rq->n_sets, j->cfg, err)) !=
+            PMO_OK ||
+        (st = pmopt_params_load_for(rq->params_path, j->cfg->sim.ts_s, &j->pf, err)) != PMO_OK) {
+        return pmo_as_input_error(st, err);
+    }
+    j->params_hash = 0;
+    if (rq->params_path != NULL &&
+        (st = pmopt_config_file_hash(rq->params_path, &j->params_hash, err)) != PMO_OK) {
+        return pmo_as_input_error(st, err);
+    }
+    return PMO_OK;
+}
+
 /* Everything read and checked: nothing is written before this succeeds. */
 static pmo_status fmu_check_inputs(fmu_job *j, pmo_err *err)
 {
@@ -100,9 +159,8 @@ static pmo_status fmu_check_inputs(fmu_job *j, pmo_err *err)
                                           "or '_'; not 'pm')",
                         rq->out_path, CG_FMU_ID_MAX - 1);
     }
-    if ((st = pmopt_params_read(rq->params_path, NULL, &j->pf, err)) != PMO_OK ||
-        (st = pmopt_config_file_hash(rq->params_path, &j->params_hash, err)) != PMO_OK) {
-        return pmo_as_input_error(st, err);
+    if ((st = fmu_read_set(j, err)) != PMO_OK) {
+        return st;
     }
     size_t bad = 0;
     if (rq->real_bits == 32u && !cg_float_ok(&j->pf.design.ctrl, &bad)) {
@@ -139,12 +197,13 @@ static pmo_status stage_text(const fmu_job *j, const char *rel, fmu_emit_fn emit
 
 static pmo_status emit_params_header(FILE *fp, const fmu_job *j, pmo_err *err)
 {
-    const char *base = strrchr(j->rq->params_path, '/');
+    const char *pname = j->rq->params_path != NULL ? j->rq->params_path : "nonoptimal";
+    const char *base = strrchr(pname, '/');
     cg_options o = {
         .symbol = j->id,
         .generator = j->opt.generator,
-        .params_name = base != NULL ? base + 1 : j->rq->params_path,
-        .has_params_hash = true,
+        .params_name = base != NULL ? base + 1 : pname,
+        .has_params_hash = j->rq->params_path != NULL,
         .params_hash = j->params_hash,
         .provenance = j->pf.provenance,
         .has_init = true,
@@ -163,6 +222,15 @@ static pmo_status emit_model_header(FILE *fp, const fmu_job *j, pmo_err *err)
 static pmo_status emit_model_description(FILE *fp, const fmu_job *j, pmo_err *err)
 {
     return cg_fmu_write_model_description(fp, &j->pf.design.ctrl, &j->opt, err);
+}
+
+static pmo_status emit_plant_header(FILE *fp, const fmu_job *j, pmo_err *err)
+{
+    const cg_fmu_image images[] = {
+        {"plant_params", "pmfmu_plant_image", &j->cfg->plant, sizeof j->cfg->plant},
+        {"veh_params", "pmfmu_veh_image", &j->cfg->veh, sizeof j->cfg->veh},
+    };
+    return cg_fmu_write_plant_header(fp, images, sizeof images / sizeof images[0], err);
 }
 
 static pmo_status emit_build_description(FILE *fp, const fmu_job *j, pmo_err *err)
@@ -198,6 +266,14 @@ static pmo_status fmu_stage(fmu_job *j, pmo_err *err)
     for (size_t k = 0; st == PMO_OK && k < sizeof ctrl_headers / sizeof ctrl_headers[0]; ++k) {
         st = stage_source(j, ctrl_headers[k], err);
     }
+    for (size_t k = 0;
+         st == PMO_OK && j->cfg != NULL && k < sizeof loop_headers / sizeof loop_headers[0]; ++k) {
+        st = stage_source(j, loop_headers[k], err);
+    }
+    if (st == PMO_OK && j->cfg != NULL) {
+        add_entry(j, "%s%s", "sources/", FMU_PLANT_HEADER);
+        st = stage_text(j, "sources/" FMU_PLANT_HEADER, emit_plant_header, err);
+    }
     if (st == PMO_OK) {
         add_entry(j, "%s%s", "sources/", FMU_PARAMS_HEADER);
         st = stage_text(j, "sources/" FMU_PARAMS_HEADER, emit_params_header, err);
@@ -221,12 +297,14 @@ static void add_arg(fmu_job *j, const char *a)
     j->argc++;
 }
 
-/* The shared library, compiled in sources/ into binaries/PLATFORM/ID.so. */
+/* The shared library: each source compiled in sources/ into obj/, then
+ * linked into binaries/PLATFORM/ID.so (-z defs: every symbol resolved). */
 static pmo_status fmu_compile(fmu_job *j, pmo_err *err)
 {
     const char *plat = NULL;
     pmo_status st = fmu_platform(j->rq->fmi_version, &plat, err);
-    if (st == PMO_OK && (st = fmu_stage_mkdir(j->stage, "binaries", err)) == PMO_OK) {
+    if (st == PMO_OK && (st = fmu_stage_mkdir(j->stage, "binaries", err)) == PMO_OK &&
+        (st = fmu_stage_mkdir(j->stage, "obj", err)) == PMO_OK) {
         char rel[128];
         snprintf(rel, sizeof rel, "binaries/%s", plat);
         st = fmu_stage_mkdir(j->stage, rel, err);
@@ -234,26 +312,48 @@ static pmo_status fmu_compile(fmu_job *j, pmo_err *err)
     if (st != PMO_OK) {
         return st;
     }
-    char out[FMU_PATH_MAX + 128], src_dir[FMU_PATH_MAX + 16], log[FMU_PATH_MAX + 16];
+    char out[FMU_PATH_MAX + 128], src_dir[FMU_PATH_MAX + 16], log[FMU_PATH_MAX + 32];
     snprintf(out, sizeof out, "%s/binaries/%s/%s.so", j->stage, plat, j->id);
     snprintf(src_dir, sizeof src_dir, "%s/sources", j->stage);
-    snprintf(log, sizeof log, "%s/cc.log", j->stage);
-    static const char *const flags[] = {"-std=c99", "-O2", "-fPIC", "-shared",
-                                        "-fvisibility=hidden", "-DPM_FIRMWARE_ONLY", "-I."};
+    static const char *const flags[] = {"-O2", "-fPIC", "-fvisibility=hidden",
+                                        "-DPM_FIRMWARE_ONLY", "-I."};
+    for (size_t k = 0; st == PMO_OK && k < j->n_sources; ++k) {
+        char obj[FMU_PATH_MAX + 128];
+        snprintf(obj, sizeof obj, "%s/obj/%s.o", j->stage, j->sources[k]);
+        snprintf(log, sizeof log, "%s/cc_%zu.log", j->stage, k);
+        j->argc = 0;
+        add_arg(j, j->compiler);
+        add_arg(j, j->source_c11[k] ? "-std=c11" : "-std=c99");
+        for (size_t f = 0; f < sizeof flags / sizeof flags[0]; ++f) {
+            add_arg(j, flags[f]);
+        }
+        if (j->rq->real_bits == 32u) {
+            add_arg(j, "-DPM_REAL_FLOAT");
+        }
+        add_arg(j, "-c");
+        add_arg(j, j->sources[k]);
+        add_arg(j, "-o");
+        add_arg(j, obj);
+        j->argv[j->argc] = NULL;
+        st = fmu_run(src_dir, j->argv, log, err);
+    }
+    if (st != PMO_OK) {
+        return st;
+    }
     j->argc = 0;
     add_arg(j, j->compiler);
-    for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k) {
-        add_arg(j, flags[k]);
-    }
-    if (j->rq->real_bits == 32u) {
-        add_arg(j, "-DPM_REAL_FLOAT");
-    }
+    add_arg(j, "-shared");
+    add_arg(j, "-Wl,-z,defs");
     for (size_t k = 0; k < j->n_sources; ++k) {
-        add_arg(j, j->sources[k]);
+        char obj[FMU_PATH_MAX + 128];
+        snprintf(obj, sizeof obj, "%s/obj/%s.o", j->stage, j->sources[k]);
+        add_arg(j, obj);
     }
+    add_arg(j, "-lm");
     add_arg(j, "-o");
     add_arg(j, out);
     j->argv[j->argc] = NULL;
+    snprintf(log, sizeof log, "%s/ld.log", j->stage);
     if ((st = fmu_run(src_dir, j->argv, log, err)) != PMO_OK) {
         return st;
     }
@@ -261,6 +361,21 @@ static pmo_status fmu_compile(fmu_job *j, pmo_err *err)
     snprintf(entry, sizeof entry, "binaries/%s/", plat);
     add_entry(j, "%s%s.so", entry, j->id);
     return PMO_OK;
+}
+
+/* The sources of the job's kind, and the FMI adapter of its version. */
+static void fmu_pick_sources(fmu_job *j)
+{
+    const fmu_src *src = j->cfg != NULL ? loop_sources : ctrl_sources;
+    size_t n = j->cfg != NULL ? sizeof loop_sources / sizeof loop_sources[0]
+                              : sizeof ctrl_sources / sizeof ctrl_sources[0];
+    j->n_sources = 0;
+    for (size_t k = 0; k < n; ++k) {
+        j->source_c11[j->n_sources] = src[k].c11;
+        j->sources[j->n_sources++] = src[k].name;
+    }
+    j->source_c11[j->n_sources] = false;
+    j->sources[j->n_sources++] = j->rq->fmi_version == 3u ? "pmfmu_fmi3.c" : "pmfmu_fmi2.c";
 }
 
 pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
@@ -272,25 +387,27 @@ pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
     j->rq = rq;
     pmo_status st = fmu_check_inputs(j, err);
     if (st == PMO_OK) {
-        const char *base = strrchr(rq->params_path, '/');
-        j->n_sources = 0;
-        for (size_t k = 0; ctrl_c_sources[k] != NULL; ++k) {
-            j->sources[j->n_sources++] = ctrl_c_sources[k];
-        }
-        j->sources[j->n_sources++] = rq->fmi_version == 3u ? "pmfmu_fmi3.c" : "pmfmu_fmi2.c";
+        const char *pname = rq->params_path != NULL ? rq->params_path : "(built-in non-optimal set)";
+        const char *base = strrchr(pname, '/');
+        fmu_pick_sources(j);
         j->opt = (cg_fmu_options){
+            .kind = j->cfg != NULL ? CG_FMU_LOOP : CG_FMU_CTRL,
             .model_identifier = j->id,
             .fmi_version = rq->fmi_version,
             .real_bits = rq->real_bits,
             .generator = "pmopt fmu " PMOPT_VERSION,
-            .params_name = base != NULL ? base + 1 : rq->params_path,
+            .params_name = base != NULL ? base + 1 : pname,
             .params_hash = j->params_hash,
             .provenance = j->pf.provenance,
+            .config_name = j->cfg != NULL ? j->cfg->meta.name : NULL,
+            .config_hash = j->cfg != NULL ? j->cfg->content_hash : 0u,
+            .grade_start = j->cfg != NULL ? j->cfg->veh.grade_frac : 0.0,
             .soc_bat_start = j->pf.design.soc_bat_init,
             .soc_sc_start = j->pf.design.soc_sc_init,
             .stop_time_s = rq->stop_time_s,
             .step_s = j->pf.design.ctrl.ts_s,
             .sources = j->sources,
+            .source_c11 = j->source_c11,
             .n_sources = j->n_sources,
         };
         cg_fmu_make_token(&j->opt, &j->pf.design.ctrl);
@@ -308,6 +425,7 @@ pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
                                                                     rq->real_bits);
     }
     fmu_stage_remove(j->stage);
+    free(j->cfg);
     free(j);
     return st;
 }

@@ -16,6 +16,14 @@
  * ID, the model identifier, is the out name's base name without ".fmu"
  * (characters other than letters, digits and '_' replaced by '_').
  *
+ * With a configuration (config_path) the FMU is the closed loop instead
+ * (fmu/pmfmu_loop.c): the vehicle's speed and the road's grade in; the
+ * backward vehicle, the controller with the set and the fast plant of the
+ * configuration inside; SoCs, fuel, stored-energy change and the sources'
+ * currents out.  Its controller part is compiled as above; the plant's
+ * sources (plant/, common/) are C11 and compiled with -std=c11.  Only the
+ * double build.
+ *
  * The compiler: the program named by the CC environment variable (a name
  * looked up in PATH, or a path), else 'cc' from PATH, run as
  *   CC -std=c99 -O2 -fPIC -shared -fvisibility=hidden -DPM_FIRMWARE_ONLY
@@ -43,11 +51,15 @@
 #include "pmo_status.h"
 
 typedef struct fmu_request {
-    const char *params_path; /* the controller parameter file */
+    const char *config_path; /* the closed loop's configuration (plant), or NULL */
+    const char *params_path; /* the controller parameter file (NULL with a configuration:
+                                the built-in non-optimal set) */
     const char *out_path;    /* NAME.fmu */
     unsigned fmi_version;    /* 2 or 3 */
     unsigned real_bits;      /* 64 (double, default) or 32 (float) */
     double stop_time_s;      /* the default experiment's stop time; <= 0: none */
+    const char *const *sets; /* --set overrides of the configuration, n_sets of them */
+    size_t n_sets;
 } fmu_request;
 
 typedef struct fmu_result {

@@ -15,6 +15,9 @@
  *     the same inputs (fmu_replay_main.c built from controller/ with the
  *     float header; the same program in the double build reproduces
  *     simulate's requests, which checks it);
+ *   - the closed-loop FMU (pmopt fmu CONFIG --plant) over the NEDC's speed
+ *     at every sample gives simulate's fuel and SoCs within the tolerances
+ *     of its one-step load delay (FMU_LOOP_*);
  *   - a tunable parameter set with fmusim's --start-value changes the
  *     outputs as the same change in the parameter file does (bit for bit
  *     against simulate of the changed file, and different from before);
@@ -52,6 +55,13 @@
 #define FMU_CHUNK 6000u
 #define FMU_TS_S 0.01
 #define FMU_MAX_ROWS 200000u
+/* The closed loop serves each interval's load one step later than simulate
+ * (pmfmu_loop.c): the tolerances of that shift over the NEDC, about ten
+ * times what it gave (fuel 7.5e-6 relative, final SoCs 7e-6, SoCs at any
+ * sample 7e-5 on the test's set). */
+#define FMU_LOOP_FUEL_RTOL 1e-4
+#define FMU_LOOP_DSOC_TOL 1e-4
+#define FMU_LOOP_TRAJ_TOL 1e-3
 #define FMUSIM_VARS                                                                          \
     "--output-variable i_fc_A --output-variable i_bat_A --output-variable i_sc_A "          \
     "--output-variable mode --output-variable status --output-variable bat_saturated "       \
@@ -62,6 +72,7 @@
 typedef struct fmu_row {
     char t_text[32];
     double in[3];  /* i_board_A, soc_bat, soc_sc */
+    double v_mps;  /* the cycle's speed */
     double out[3]; /* i_fc_A, i_bat_A, i_sc_A */
     int mode;
     int sat;
@@ -104,7 +115,7 @@ static void read_controller_csv(const char *path, fmu_trace *t)
     char line[1024];
     assert_non_null(fgets(line, sizeof line, fp));
     assert_string_equal(line, "t_s,i_board_A,soc_bat,soc_sc,i_fc_A,i_bat_A,i_sc_A,mode,"
-                              "bat_saturated\n");
+                              "bat_saturated,v_mps\n");
     t->rows = calloc(FMU_MAX_ROWS, sizeof *t->rows);
     assert_non_null(t->rows);
     t->n = 0;
@@ -115,10 +126,10 @@ static void read_controller_csv(const char *path, fmu_trace *t)
         assert_true(tl < sizeof r->t_text);
         memcpy(r->t_text, line, tl);
         r->t_text[tl] = '\0';
-        assert_int_equal(sscanf(line + tl + 1, "%lf,%lf,%lf,%lf,%lf,%lf,%d,%d", &r->in[0],
+        assert_int_equal(sscanf(line + tl + 1, "%lf,%lf,%lf,%lf,%lf,%lf,%d,%d,%lf", &r->in[0],
                                 &r->in[1], &r->in[2], &r->out[0], &r->out[1], &r->out[2],
-                                &r->mode, &r->sat),
-                         8);
+                                &r->mode, &r->sat, &r->v_mps),
+                         9);
     }
     fclose(fp);
     assert_true(t->n > 100000u); /* the NEDC at 0.01 s */
@@ -182,14 +193,18 @@ static void parse_fmusim_row(const char *header, const char *line, fmu_row *r)
     r->status = atoi(field[cols[5]]);
 }
 
-/* Runs FMU over the inputs of 'in' in chunks (see the file's comment) with
- * the extra fmusim options 'extra'; the FMU's outputs after each step into
- * 'out' (row k: the step of sample k). */
-static void run_fmusim(const char *fmu, const fmu_trace *in, const char *extra, fmu_trace *out)
+/* Writes the input row of sample k (its time written by the runner). */
+typedef void (*row_writer)(FILE *fp, const fmu_trace *in, size_t k);
+/* Takes the output row of sample k (the row after its step). */
+typedef void (*row_reader)(const char *header, const char *line, size_t k, void *user);
+
+/* Runs FMU over the samples of 'in' in chunks (see the file's comment):
+ * 'inputs' the input file's header, 'write' its rows, 'vars' the
+ * --output-variable options, 'extra' more fmusim options; 'read' sees the
+ * outputs after every sample's step. */
+static void run_chunks(const char *fmu, const fmu_trace *in, const char *inputs, row_writer write,
+                       const char *vars, const char *extra, row_reader read, void *user)
 {
-    out->rows = calloc(in->n, sizeof *out->rows);
-    assert_non_null(out->rows);
-    out->n = 0;
     char in_path[1024], out_path[1024], state[2][1024], log[1024];
     snprintf(in_path, sizeof in_path, "%s/chunk_in.csv", T.dir);
     snprintf(out_path, sizeof out_path, "%s/chunk_out.csv", T.dir);
@@ -202,11 +217,10 @@ static void run_fmusim(const char *fmu, const fmu_trace *in, const char *extra, 
          * n * step), so that each input is read at its own row, not
          * interpolated: the inputs are continuous-time signals */
         const double t0 = strtod(in->rows[a].t_text, NULL);
-        fprintf(fp, "t_s,i_board_A,soc_bat,soc_sc\n");
+        fprintf(fp, "t_s,%s\n", inputs);
         for (size_t k = a; k < b; ++k) {
-            const fmu_row *r = &in->rows[k];
-            fprintf(fp, "%.17g,%.17g,%.17g,%.17g\n", t0 + (double)(k - a) * FMU_TS_S, r->in[0],
-                    r->in[1], r->in[2]);
+            fprintf(fp, "%.17g,", t0 + (double)(k - a) * FMU_TS_S);
+            write(fp, in, k);
         }
         assert_int_equal(fclose(fp), 0);
         snprintf(state[c % 2], sizeof state[0], "%s/state_%zu.bin", T.dir, c % 2);
@@ -219,17 +233,16 @@ static void run_fmusim(const char *fmu, const fmu_trace *in, const char *extra, 
          * one step at 1000 s */
         double t1 = t0 + ((double)(b - a) + 0.5) * FMU_TS_S;
         int rc = sh("'%s' --interface-type cs --start-time %s --stop-time %.17g %s "
-                    "--final-fmu-state-file '%s' --input-file '%s' --output-file '%s' " FMUSIM_VARS
-                    " %s '%s' > '%s' 2>&1",
+                    "--final-fmu-state-file '%s' --input-file '%s' --output-file '%s' %s %s "
+                    "'%s' > '%s' 2>&1",
                     T.fmusim, in->rows[a].t_text, t1, init, state[c % 2], in_path, out_path,
-                    extra, fmu, log);
+                    vars, extra, fmu, log);
         if (rc != 0) {
             char msg[4096];
             read_into(log, msg, sizeof msg);
             fail_msg("fmusim on %s, samples %zu..%zu: exit %d: %s", fmu, a, b, rc, msg);
         }
-        size_t len = 0;
-        char *text = read_text(out_path, &len);
+        char *text = read_text(out_path, NULL);
         assert_non_null(text);
         char *header = text;
         char *line = strchr(text, '\n');
@@ -238,17 +251,40 @@ static void run_fmusim(const char *fmu, const fmu_trace *in, const char *extra, 
         line = strchr(line, '\n'); /* the row at the start: the state before the chunk */
         assert_non_null(line);
         ++line;
-        size_t got = 0;
+        size_t k = a;
         while (*line != '\0') {
-            assert_true(out->n < in->n);
-            parse_fmusim_row(header, line, &out->rows[out->n++]);
-            ++got;
+            assert_true(k < b);
+            read(header, line, k++, user);
             char *nl = strchr(line, '\n');
             line = nl != NULL ? nl + 1 : line + strlen(line);
         }
         free(text);
-        assert_int_equal(got, b - a);
+        assert_int_equal(k, b);
     }
+}
+
+static void write_ctrl_row(FILE *fp, const fmu_trace *in, size_t k)
+{
+    const fmu_row *r = &in->rows[k];
+    fprintf(fp, "%.17g,%.17g,%.17g\n", r->in[0], r->in[1], r->in[2]);
+}
+
+static void read_ctrl_row(const char *header, const char *line, size_t k, void *user)
+{
+    fmu_trace *out = user;
+    parse_fmusim_row(header, line, &out->rows[k]);
+    out->n = k + 1;
+}
+
+/* The controller FMU over the inputs of 'in' with the extra fmusim options
+ * 'extra'; its outputs after each step into 'out' (row k: sample k). */
+static void run_fmusim(const char *fmu, const fmu_trace *in, const char *extra, fmu_trace *out)
+{
+    out->rows = calloc(in->n, sizeof *out->rows);
+    assert_non_null(out->rows);
+    out->n = 0;
+    run_chunks(fmu, in, "i_board_A,soc_bat,soc_sc", write_ctrl_row, FMUSIM_VARS, extra,
+               read_ctrl_row, out);
     assert_int_equal(out->n, in->n);
 }
 
@@ -689,6 +725,88 @@ static void bad_input_exits_2_and_writes_nothing(void **state)
     assert_int_equal(sh("ls '%s' | grep -q 'tmp' && exit 1 || exit 0", T.dir), 0);
 }
 
+/* The closed loop's outputs after each step (exact strings). */
+typedef struct loop_trace {
+    size_t n;
+    double *soc_bat, *soc_sc, *fuel_kJ;
+} loop_trace;
+
+static void write_loop_row(FILE *fp, const fmu_trace *in, size_t k)
+{
+    fprintf(fp, "%.17g\n", in->rows[k].v_mps);
+}
+
+static double exact_field(const char *header, const char *line, const char *name)
+{
+    int col = column_of(header, name);
+    const char *p = line;
+    for (int c = 0; c < col; ++c) {
+        p = strchr(p, ',');
+        assert_non_null(p);
+        ++p;
+    }
+    assert_true(*p == '"');
+    char *end = NULL;
+    double v = strtod(p + 1, &end);
+    assert_true(end != NULL && *end == '"');
+    return v;
+}
+
+static void read_loop_row(const char *header, const char *line, size_t k, void *user)
+{
+    loop_trace *t = user;
+    t->soc_bat[k] = exact_field(header, line, "exact.soc_bat");
+    t->soc_sc[k] = exact_field(header, line, "exact.soc_sc");
+    t->fuel_kJ[k] = exact_field(header, line, "exact.fuel_kJ");
+    t->n = k + 1;
+}
+
+static void closed_loop_fmu_reproduces_simulate(void **state)
+{
+    (void)state;
+    char fmu[1024];
+    snprintf(fmu, sizeof fmu, "%s/loop.fmu", T.dir);
+    assert_int_equal(sh("'%s' fmu configs/reference.ini --plant --params '%s' --out '%s' --fmi 3 "
+                        "> /dev/null",
+                        pmopt(), T.params, fmu),
+                     0);
+    loop_trace lt = {0, calloc(T.ref.n, sizeof(double)), calloc(T.ref.n, sizeof(double)),
+                     calloc(T.ref.n, sizeof(double))};
+    assert_true(lt.soc_bat != NULL && lt.soc_sc != NULL && lt.fuel_kJ != NULL);
+    run_chunks(fmu, &T.ref, "v_mps", write_loop_row,
+               "--output-variable exact.soc_bat --output-variable exact.soc_sc "
+               "--output-variable exact.fuel_kJ",
+               "", read_loop_row, &lt);
+    assert_int_equal(lt.n, T.ref.n);
+    /* simulate's summary of the same run */
+    char sim[1200], text[TEST_OUT_CAP];
+    snprintf(sim, sizeof sim, "%s/sim.txt", T.dir);
+    read_into(sim, text, sizeof text);
+    const double fuel_kJ = value_of(text, "fuel_kJ");
+    const double dsoc_bat = value_of(text, "dsoc_bat");
+    const double dsoc_sc = value_of(text, "dsoc_sc");
+    const size_t n = lt.n;
+    const double d_fuel = lt.fuel_kJ[n - 1] - fuel_kJ;
+    const double d_bat = (lt.soc_bat[n - 1] - T.ref.rows[0].in[1]) - dsoc_bat;
+    const double d_sc = (lt.soc_sc[n - 1] - T.ref.rows[0].in[2]) - dsoc_sc;
+    /* the SoCs at every sample against simulate's (its next sample's inputs) */
+    double max_bat = 0.0, max_sc = 0.0;
+    for (size_t k = 0; k + 1 < n; ++k) {
+        max_bat = fmax(max_bat, fabs(lt.soc_bat[k] - T.ref.rows[k + 1].in[1]));
+        max_sc = fmax(max_sc, fabs(lt.soc_sc[k] - T.ref.rows[k + 1].in[2]));
+    }
+    print_message("closed-loop FMU against simulate over the NEDC: fuel %.6f kJ (%+.3g kJ, "
+                  "%+.3g %%), dsoc_bat %+.3g, dsoc_sc %+.3g, largest SoC gap %.3g / %.3g\n",
+                  lt.fuel_kJ[n - 1], d_fuel, 100.0 * d_fuel / fuel_kJ, d_bat, d_sc, max_bat,
+                  max_sc);
+    assert_true(fabs(d_fuel) <= FMU_LOOP_FUEL_RTOL * fuel_kJ);
+    assert_true(fabs(d_bat) <= FMU_LOOP_DSOC_TOL && fabs(d_sc) <= FMU_LOOP_DSOC_TOL);
+    assert_true(max_bat <= FMU_LOOP_TRAJ_TOL && max_sc <= FMU_LOOP_TRAJ_TOL);
+    free(lt.soc_bat);
+    free(lt.soc_sc);
+    free(lt.fuel_kJ);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -698,6 +816,7 @@ int main(void)
         cmocka_unit_test(fmi2_float_is_the_float_controller),
         cmocka_unit_test(fmi3_float_is_the_float_controller),
         cmocka_unit_test(start_value_acts_as_the_parameter_file),
+        cmocka_unit_test(closed_loop_fmu_reproduces_simulate),
         cmocka_unit_test(another_step_size_is_refused),
         cmocka_unit_test(sources_build_strictly_and_against_the_standard),
         cmocka_unit_test(build_description_validates),
