@@ -393,21 +393,13 @@ static fmi2Status pmfmu_fmi2_unsupported(fmi2Component c, const char *function)
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     pmfmu_fmi2 *f = c;
-    if (f == NULL || FMUstate == NULL) {
-        return fmi2Error;
-    }
-    if (*FMUstate == NULL && (*FMUstate = pmfmu_state_obj_new()) == NULL) {
-        return fmi2Error;
-    }
-    return pmfmu_fmi2_status(
-        pmfmu_state_save(f->m, pmfmu_state_obj_data(*FMUstate), pmfmu_state_size()));
+    return f == NULL ? fmi2Error : pmfmu_fmi2_status(pmfmu_state_obj_get(f->m, FMUstate));
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     pmfmu_fmi2 *f = c;
-    return f == NULL ? fmi2Error
-                     : pmfmu_fmi2_status(pmfmu_state_load(f->m, pmfmu_state_obj_data(FMUstate), pmfmu_state_size()));
+    return f == NULL ? fmi2Error : pmfmu_fmi2_status(pmfmu_state_obj_set(f->m, FMUstate));
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
@@ -430,28 +422,15 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, si
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                  fmi2Byte serializedState[], size_t size)
 {
-    pmfmu_fmi2 *f = c;
-    if (f == NULL || FMUstate == NULL || serializedState == NULL ||
-        size != pmfmu_state_size()) {
-        return fmi2Error;
-    }
-    memcpy(serializedState, pmfmu_state_obj_data(FMUstate), size);
-    return fmi2OK;
+    (void)c;
+    return pmfmu_fmi2_status(pmfmu_state_obj_serialize(FMUstate, serializedState, size));
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
                                    size_t size, fmi2FMUstate *FMUstate)
 {
-    pmfmu_fmi2 *f = c;
-    if (f == NULL || serializedState == NULL || FMUstate == NULL ||
-        size != pmfmu_state_size()) {
-        return fmi2Error;
-    }
-    if (*FMUstate == NULL && (*FMUstate = pmfmu_state_obj_new()) == NULL) {
-        return fmi2Error;
-    }
-    memcpy(pmfmu_state_obj_data(*FMUstate), serializedState, size);
-    return fmi2OK;
+    (void)c;
+    return pmfmu_fmi2_status(pmfmu_state_obj_deserialize(serializedState, size, FMUstate));
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],

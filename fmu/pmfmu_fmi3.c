@@ -1108,21 +1108,13 @@ fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference 
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     pmfmu_fmi3 *f = instance;
-    if (f == NULL || FMUState == NULL) {
-        return fmi3Error;
-    }
-    if (*FMUState == NULL && (*FMUState = pmfmu_state_obj_new()) == NULL) {
-        return fmi3Error;
-    }
-    return pmfmu_fmi3_status(
-        pmfmu_state_save(f->m, pmfmu_state_obj_data(*FMUState), pmfmu_state_size()));
+    return f == NULL ? fmi3Error : pmfmu_fmi3_status(pmfmu_state_obj_get(f->m, FMUState));
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
     pmfmu_fmi3 *f = instance;
-    return f == NULL ? fmi3Error
-                     : pmfmu_fmi3_status(pmfmu_state_load(f->m, pmfmu_state_obj_data(FMUState), pmfmu_state_size()));
+    return f == NULL ? fmi3Error : pmfmu_fmi3_status(pmfmu_state_obj_set(f->m, FMUState));
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
@@ -1145,24 +1137,13 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUSta
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
                                  fmi3Byte serializedState[], size_t size)
 {
-    if (instance == NULL || FMUState == NULL || serializedState == NULL ||
-        size != pmfmu_state_size()) {
-        return fmi3Error;
-    }
-    memcpy(serializedState, pmfmu_state_obj_data(FMUState), size);
-    return fmi3OK;
+    (void)instance;
+    return pmfmu_fmi3_status(pmfmu_state_obj_serialize(FMUState, serializedState, size));
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[],
                                    size_t size, fmi3FMUState *FMUState)
 {
-    if (instance == NULL || serializedState == NULL || FMUState == NULL ||
-        size != pmfmu_state_size()) {
-        return fmi3Error;
-    }
-    if (*FMUState == NULL && (*FMUState = pmfmu_state_obj_new()) == NULL) {
-        return fmi3Error;
-    }
-    memcpy(pmfmu_state_obj_data(*FMUState), serializedState, size);
-    return fmi3OK;
+    (void)instance;
+    return pmfmu_fmi3_status(pmfmu_state_obj_deserialize(serializedState, size, FMUState));
 }

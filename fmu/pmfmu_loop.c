@@ -61,16 +61,6 @@ struct pmfmu {
     char exact[3][48];
 };
 
-const char *pmfmu_model_identifier(void)
-{
-    return PMFMU_MODEL_IDENTIFIER;
-}
-
-const char *pmfmu_token(void)
-{
-    return PMFMU_TOKEN;
-}
-
 static void pmfmu_start_values(pmfmu *m)
 {
     m->p = PMFMU_PARAMS;
@@ -94,12 +84,7 @@ static void pmfmu_start_values(pmfmu *m)
 pmfmu *pmfmu_new(const char *instance_name, const char *token, pmfmu_log_fn log, void *env)
 {
     pmfmu_base probe;
-    pmfmu_base_init(&probe, instance_name, log, env, PMFMU_STEP_S);
-    if (token == NULL || strcmp(token, PMFMU_TOKEN) != 0) {
-        (void)pmfmu_logf(&probe, PMFMU_ERROR,
-                         "instantiate: token '%s' is not this binary's (expected %s: the model "
-                         "description of the same FMU)",
-                         token != NULL ? token : "", PMFMU_TOKEN);
+    if (pmfmu_base_new(&probe, instance_name, token, log, env, PMFMU_STEP_S) != PMFMU_OK) {
         return NULL;
     }
     pmfmu *m = calloc(1, sizeof *m);
@@ -130,20 +115,14 @@ void pmfmu_free(pmfmu *m)
 
 int pmfmu_reset(pmfmu *m)
 {
-    pmfmu_base keep = m->b;
-    pmfmu_base_init(&m->b, keep.name, keep.log, keep.env, PMFMU_STEP_S);
+    pmfmu_base_reset(&m->b);
     pmfmu_start_values(m);
     return PMFMU_OK;
 }
 
 int pmfmu_enter_init(pmfmu *m, double t_start_s)
 {
-    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INSTANTIATED), "enterInitializationMode");
-    if (st == PMFMU_OK) {
-        m->b.t0_s = t_start_s;
-        m->b.phase = PMFMU_INIT;
-    }
-    return st;
+    return pmfmu_base_enter_init(&m->b, t_start_s);
 }
 
 int pmfmu_exit_init(pmfmu *m)
@@ -171,11 +150,7 @@ int pmfmu_exit_init(pmfmu *m)
 
 int pmfmu_terminate(pmfmu *m)
 {
-    int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_STEP), "terminate");
-    if (st == PMFMU_OK) {
-        m->b.phase = PMFMU_TERMINATED;
-    }
-    return st;
+    return pmfmu_base_terminate(&m->b);
 }
 
 double pmfmu_time_s(const pmfmu *m)
@@ -260,8 +235,7 @@ static double pmfmu_de_store_J(const pmfmu *m)
 
 static int pmfmu_unknown(const pmfmu *m, const char *function, unsigned vr)
 {
-    return pmfmu_logf(&m->b, PMFMU_ERROR, "%s: no variable of this type has value reference %u",
-                      function, vr);
+    return pmfmu_base_unknown(&m->b, function, vr);
 }
 
 static double pmfmu_fuel_kJ(const pmfmu *m)
@@ -380,61 +354,26 @@ int pmfmu_set_string(pmfmu *m, unsigned vr, const char *v)
     return pmfmu_unknown(m, "setString (the strings are computed)", vr);
 }
 
-/* The saved state: a tag and a copy of the instance. */
-typedef struct pmfmu_state_blob {
-    char tag[64];
-    struct pmfmu copy;
-} pmfmu_state_blob;
-
-static void pmfmu_state_tag(char *tag, size_t n)
-{
-    (void)snprintf(tag, n, "pmfmu-state-1 %s", PMFMU_TOKEN);
-}
-
 size_t pmfmu_state_size(void)
 {
-    return sizeof(pmfmu_state_blob);
+    return pmfmu_base_state_size(sizeof(struct pmfmu));
 }
 
 int pmfmu_state_save(pmfmu *m, void *buf, size_t size)
 {
-    if (buf == NULL || size != sizeof(pmfmu_state_blob)) {
-        return pmfmu_logf(&m->b, PMFMU_ERROR, "FMU state: %zu bytes (expected %zu)", size,
-                          sizeof(pmfmu_state_blob));
-    }
-    pmfmu_state_blob *blob = buf;
-    memset(blob, 0, sizeof *blob);
-    pmfmu_state_tag(blob->tag, sizeof blob->tag);
-    blob->copy = *m;
-    blob->copy.b.log = NULL;
-    blob->copy.b.env = NULL;
-    blob->copy.pf.params = NULL; /* a pointer into the instance: set again on load */
-    return PMFMU_OK;
+    return pmfmu_base_state_save(&m->b, m, sizeof *m, buf, size);
 }
 
 int pmfmu_state_load(pmfmu *m, const void *buf, size_t size)
 {
-    char tag[64];
-    pmfmu_state_tag(tag, sizeof tag);
-    const pmfmu_state_blob *blob = buf;
-    if (buf == NULL || size != sizeof(pmfmu_state_blob) ||
-        strncmp(blob->tag, tag, sizeof tag) != 0) {
-        return pmfmu_logf(&m->b, PMFMU_ERROR, "FMU state: not a state of this FMU (expected "
-                                              "one saved by an instance of token %s)",
-                          PMFMU_TOKEN);
+    int st = pmfmu_base_state_load(&m->b, m, sizeof *m, buf, size);
+    if (st == PMFMU_OK) {
+        m->pf.params = &m->plant; /* a pointer into the instance */
     }
-    pmfmu_base keep = m->b;
-    *m = blob->copy;
-    m->b.log = keep.log;
-    m->b.env = keep.env;
-    memcpy(m->b.name, keep.name, sizeof m->b.name);
-    m->pf.params = &m->plant;
-    return PMFMU_OK;
+    return st;
 }
 
 int pmfmu_unsupported(pmfmu *m, const char *function)
 {
-    return pmfmu_logf(&m->b, PMFMU_ERROR, "%s: not provided by this FMU (its model description "
-                                          "says so)",
-                      function);
+    return pmfmu_base_unsupported(&m->b, function);
 }
