@@ -39,11 +39,11 @@ ALL_CFLAGS  = -std=c11 $(WARN) $(CFLAGS) -fopenmp $(LAYER_INC) -MMD -MP
 CTRL_CFLAGS = -std=c99 $(WARN) $(CFLAGS) $(INC_controller) -MMD -MP
 SUNLIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
            -lsundials_sunlinsoldense
-LDLIBS  := $(SUNLIBS) -linih -lzip -fopenmp -lm
+LDLIBS  := $(SUNLIBS) -linih -lzip -lmatio -fopenmp -lm
 
 DEB_PKGS := libsundials-dev libinih-dev libcmocka-dev gnuplot-nox gcc-arm-none-eabi \
             libnewlib-arm-none-eabi qemu-system-arm cppcheck libzip-dev \
-            libxml2-dev zlib1g-dev libminizip-dev libxml2-utils
+            libxml2-dev zlib1g-dev libminizip-dev libxml2-utils libmatio-dev python3-scipy
 DEPS_STAMP := build/.deps-ok
 
 COMMON_SRC := $(wildcard common/*.c)

@@ -3,6 +3,7 @@
  * workflow, with their traces, tables, reports and plots (benchmark.h).
  */
 #include "benchmark.h"
+#include "mat_io.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -542,6 +543,11 @@ pmo_status campaign_dp(const benchmark_dp_request *rq, benchmark_dp_outcome *out
         (st = bench_write_file(dir, "dp.txt", bench_print_text, out->report, err)) != PMO_OK) {
         goto done;
     }
+    static const char *const dp_csvs[] = {"trace.csv", "policy.csv", "cost_to_go.csv",
+                                          "convergence.csv"};
+    if (rq->in.mat && (st = mat_write_beside(dir, dp_csvs, 4u, err)) != PMO_OK) {
+        goto done;
+    }
     bench_plot_outcome(dir, "dp", "DP policy replayed: fast and dynamic plant, DP model", true,
                        &out->plot_made, out->plot_note, sizeof out->plot_note);
 done:
@@ -645,6 +651,10 @@ pmo_status campaign_ecms(const benchmark_ecms_request *rq, benchmark_ecms_outcom
         (st = pmo_mkdir(dir, err)) != PMO_OK ||
         (st = bench_write_trace(dir, &s.cyc, &tf, &td, NULL, NULL, err)) != PMO_OK ||
         (st = bench_write_file(dir, "ecms.txt", bench_print_text, out->report, err)) != PMO_OK) {
+        goto done;
+    }
+    static const char *const ecms_csvs[] = {"trace.csv"};
+    if (rq->in.mat && (st = mat_write_beside(dir, ecms_csvs, 1u, err)) != PMO_OK) {
         goto done;
     }
     bench_plot_outcome(dir, "ecms", "ECMS: fast and dynamic plant", false, &out->plot_made,

@@ -80,6 +80,7 @@ typedef struct benchmark_inputs {
     double de_store_kJ;        /* stored-energy change to end with (0: charge-sustaining) */
     const char *const *sets;   /* --set overrides of the config (config.h), n_sets of them */
     size_t n_sets;
+    bool mat;                  /* also a MAT file beside every CSV (mat_io.h) */
 } benchmark_inputs;
 
 /* The defaults above: NULL paths, NaN initial SoCs, 0 kJ, no overrides. */

@@ -3,6 +3,7 @@
  * reference, statistics, CSV, summary, log and plots (emulation.h).
  */
 #include "emulation.h"
+#include "mat_io.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -542,6 +543,10 @@ pmo_status campaign_emulate(const emulation_request *rq, emulation_outcome *out,
     pmo_status wst = emulation_write_csv(rq->out_dir, trace, res->samples, &ref, err);
     if (wst == PMO_OK) {
         wst = emulation_write_text(rq->out_dir, "summary.txt", out->summary, err);
+    }
+    static const char *const emu_csvs[] = {"emulation.csv"};
+    if (wst == PMO_OK && rq->mat) {
+        wst = mat_write_beside(rq->out_dir, emu_csvs, 1u, err);
     }
     st = emulation_write_failure(wst, err);
     log_open = false;

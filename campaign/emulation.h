@@ -69,6 +69,7 @@ typedef struct emulation_request {
     size_t rt_priority;        /* SCHED_FIFO priority to try, 0: none */
     bool lock_memory;          /* try mlockall */
     double progress_period_s;  /* cycle time between progress lines; 0: none */
+    bool mat;                  /* also DIR/emulation.mat (mat_io.h) */
     volatile sig_atomic_t *stop; /* nonzero: stop safely (may be NULL) */
     /* every line of the log, without a newline, as it is written to
      * DIR/emulation.log (may be NULL) */

@@ -5,6 +5,7 @@
  * baselines/dp.h, then the table, the CSV and the plot of the gaps.
  */
 #include "evaluate.h"
+#include "mat_io.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -781,6 +782,10 @@ pmo_status campaign_evaluate(const evaluate_request *rq, evaluate_result *out, p
         }
         if (st == PMO_OK) {
             st = ev_write_gap(rq->out_dir, out, err);
+        }
+        static const char *const ev_csvs[] = {"evaluate.csv", "gap.csv"};
+        if (st == PMO_OK && rq->mat) {
+            st = mat_write_beside(rq->out_dir, ev_csvs, 2u, err);
         }
         if (st == PMO_OK) {
             ev_plot(rq->out_dir, out);

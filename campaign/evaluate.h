@@ -75,6 +75,7 @@ typedef struct evaluate_request {
     size_t threads;              /* DP threads, 0: all */
     const char *const *sets;     /* --set overrides of the config */
     size_t n_sets;
+    bool mat;                    /* also evaluate.mat and gap.mat (mat_io.h) */
 } evaluate_request;
 
 /* One controller on one cycle (fast plant). */

@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "optimize.h"
+#include "mat_io.h"
 
 #include <inttypes.h>
 #include <stdarg.h>
@@ -1033,6 +1034,10 @@ pmo_status campaign_optimize(const optimize_request *rq, const optimize_hooks *h
     }
     front_to_table(&s.front, &s.c, s.table, s.table_values);
     if ((st = pmopt_front_write(s.front_path, s.table, err)) != PMO_OK) {
+        goto done;
+    }
+    static const char *const run_csvs[] = {"front.csv", "convergence.csv"};
+    if (rq->mat && (st = mat_write_beside(out_dir, run_csvs, 2u, err)) != PMO_OK) {
         goto done;
     }
     ri.evaluations = nsga2_evaluations(s.run);

@@ -63,6 +63,7 @@ typedef struct optimize_request {
     size_t n_seed_params;
     bool benchmarks;            /* after the search, the DP optimum and ECMS (baselines/) from
                                    [sim]'s initial SoCs, charge-sustaining, for the report */
+    bool mat;                   /* also front.mat and convergence.mat (mat_io.h) */
     /* budget overrides of [optimize] (has_*: given) */
     bool has_pop, has_generations, has_seed, has_threads;
     size_t pop, generations, seed, threads;

@@ -19,7 +19,8 @@
 static const char *const rundir_names[] = {
     "manifest.ini",    "config.ini",      "checkpoint",     "front.csv",     "convergence.csv",
     "report.md",       "front.gp",        "front.png",      "front.svg",     "convergence.gp",
-    "convergence.png", "convergence.svg", "seeds.csv",      "front.log",     "convergence.log"};
+    "convergence.png", "convergence.svg", "seeds.csv",      "front.log",     "convergence.log",
+    "front.mat",       "convergence.mat"};
 
 static bool is_our_temporary(const char *entry);
 

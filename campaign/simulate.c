@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cfg.h"
+#include "mat_io.h"
 #include "plot.h"
 #include "pmo_io.h"
 #include "units.h"
@@ -150,6 +151,11 @@ pmo_status campaign_simulate(const simulate_request *rq, simulate_result *out, p
             return st;
         }
         if (tw.ctrl != NULL && (st = pmo_atomic_commit(&ctrl, err)) != PMO_OK) {
+            return st;
+        }
+        static const char *const mats[] = {"trace.csv", "controller.csv"};
+        if (rq->mat && (st = mat_write_beside(rq->out_dir, mats, tw.ctrl != NULL ? 2u : 1u,
+                                              err)) != PMO_OK) {
             return st;
         }
         pmo_err note;

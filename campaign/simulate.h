@@ -41,6 +41,7 @@ typedef struct simulate_request {
     plant_fidelity fidelity;
     bool charge_balance;       /* the balance in 'fidelity' (else on the fast plant) */
     bool controller_trace;     /* also DIR/controller.csv (needs out_dir) */
+    bool mat;                  /* also DIR/trace.mat (and controller.mat): mat_io.h */
     const char *const *sets;   /* --set overrides of the config (config.h), n_sets of them */
     size_t n_sets;
 } simulate_request;

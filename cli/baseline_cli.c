@@ -21,6 +21,10 @@ int bl_cli_common_option(const char *cmd, int argc, char **argv, int *i, pmopt_c
         in->n_sets = sets->n;
         return bad ? -1 : 1;
     }
+    bool bad_format = false;
+    if (pmopt_cli_format_option(argc, argv, i, cmd, &in->mat, &bad_format)) {
+        return bad_format ? -1 : 1;
+    }
     if (pmopt_cli_option(argc, argv, i, "--cycle", &value)) {
         if (value == NULL) {
             pmopt_cli_usage_error(cmd, "--cycle needs a FILE.csv");

@@ -149,6 +149,25 @@ bool pmopt_cli_set_option(int argc, char **argv, int *i, const char *cmd, pmopt_
     return true;
 }
 
+bool pmopt_cli_format_option(int argc, char **argv, int *i, const char *cmd, bool *mat,
+                             bool *bad)
+{
+    const char *value = NULL;
+    if (!pmopt_cli_option(argc, argv, i, "--format", &value)) {
+        return false;
+    }
+    if (value != NULL && strcmp(value, "mat") == 0) {
+        *mat = true;
+    } else if (value != NULL && strcmp(value, "csv") == 0) {
+        *mat = false;
+    } else {
+        pmopt_cli_usage_error(cmd, "--format '%s' (expected csv or mat)",
+                              value != NULL ? value : "");
+        *bad = true;
+    }
+    return true;
+}
+
 bool pmopt_cli_wants_help(int argc, char **argv)
 {
     for (int i = 1; i < argc; ++i) {

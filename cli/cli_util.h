@@ -60,6 +60,13 @@ typedef struct pmopt_cli_sets {
 bool pmopt_cli_set_option(int argc, char **argv, int *i, const char *cmd, pmopt_cli_sets *sets,
                           bool *bad);
 
+/* Matches "--format csv|mat" at argv[*i]: '*mat' true for mat (MAT files
+ * beside the CSVs, campaign/mat_io.h).  Returns false when argv[*i] is not
+ * --format; for another value prints the usage error of 'cmd' and sets
+ * '*bad'. */
+bool pmopt_cli_format_option(int argc, char **argv, int *i, const char *cmd, bool *mat,
+                             bool *bad);
+
 /* true when argv has "--help" or "-h". */
 bool pmopt_cli_wants_help(int argc, char **argv);
 

@@ -78,7 +78,8 @@ static void emulate_usage(FILE *out)
             "--no-mlock      do not lock memory (mlockall)\n"
             "--quiet         no log lines on stderr (DIR/emulation.log keeps them)\n"
             "--set           override one key of CONFIG (repeatable), checked as the file is\n"
-            "--out DIR       emulation.csv, summary.txt, emulation.log, plots\n\n"
+            "--out DIR       emulation.csv, summary.txt, emulation.log, plots\n"
+            "--format mat    also emulation.mat beside emulation.csv\n\n"
             "Prints key=value lines: status, reason, set (each override), j_fc_kJ, h2_g,\n"
             "fuel_kJ, j_fc_dev_frac\n"
             "(against the offline simulation of the same set), deadline_misses,\n"
@@ -99,6 +100,7 @@ typedef struct emulate_opts {
     size_t rt_priority;
     bool lock_memory;
     bool quiet;
+    bool mat;               /* --format mat */
     pmopt_cli_sets sets;    /* --set overrides of CONFIG */
 } emulate_opts;
 
@@ -110,7 +112,8 @@ static int emulate_parse_args(int argc, char **argv, emulate_opts *o)
     for (int i = 1; i < argc; ++i) {
         const char *value = NULL;
         bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, "emulate", &o->sets, &bad)) {
+        if (pmopt_cli_set_option(argc, argv, &i, "emulate", &o->sets, &bad) ||
+            pmopt_cli_format_option(argc, argv, &i, "emulate", &o->mat, &bad)) {
             if (bad) {
                 return PMOPT_EXIT_INPUT;
             }
@@ -182,7 +185,7 @@ int pmopt_cmd_emulate(int argc, char **argv)
         return PMOPT_EXIT_OK;
     }
     emulate_opts o = {NULL, NULL, NULL, NULL, NULL, 1.0, 0.0, 0.0, EMULATE_DEFAULT_PRIORITY,
-                      true, false, {{NULL}, 0}};
+                      true, false, false, {{NULL}, 0}};
     int rc = emulate_parse_args(argc, argv, &o);
     if (rc >= 0) {
         return rc;
@@ -200,6 +203,7 @@ int pmopt_cmd_emulate(int argc, char **argv)
                             .rt_priority = o.rt_priority,
                             .lock_memory = o.lock_memory,
                             .progress_period_s = o.quiet ? 0.0 : EMULATE_PROGRESS_S,
+                            .mat = o.mat,
                             .stop = &emulate_stop_signal,
                             .on_log = emulate_log_line,
                             .on_start = emulate_install_signals,

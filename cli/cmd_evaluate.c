@@ -21,7 +21,8 @@ static void evaluate_usage(FILE *out)
     fprintf(out,
             "usage: pmopt evaluate CONFIG --params FILE [--params FILE]... --cycles CYCLE.csv...\n"
             "                      --out DIR [--no-dp] [--dp-grid-bat N] [--dp-grid-sc M]\n"
-            "                      [--dp-stage-s S] [--threads T] [--set SECTION.KEY=VALUE]...\n\n"
+            "                      [--dp-stage-s S] [--threads T] [--set SECTION.KEY=VALUE]...\n"
+            "                      [--format csv|mat]\n\n"
             "Runs every controller on every cycle from CONFIG's [sim] initial SoCs on the fast\n"
             "plant: a --params FILE is a controller parameter file (e.g. the set tuned on the\n"
             "NEDC) or a multi-set file ('pmopt patterns', its sets tuned per class).  Per cycle\n"
@@ -123,6 +124,7 @@ int pmopt_cmd_evaluate(int argc, char **argv)
     pmo_err err;
     pmo_err_clear(&err);
     int rc = PMOPT_EXIT_OK;
+    bool bad_format = false;
     bool in_cycles = false, cycles_given = false;
     for (int i = 1; i < argc && rc == PMOPT_EXIT_OK; ++i) {
         const char *v = NULL;
@@ -153,6 +155,11 @@ int pmopt_cmd_evaluate(int argc, char **argv)
         } else if (strcmp(argv[i], "--no-dp") == 0) {
             in_cycles = false;
             rq.dp = false;
+        } else if (pmopt_cli_format_option(argc, argv, &i, EVALUATE_CMD, &rq.mat, &bad_format)) {
+            in_cycles = false;
+            if (bad_format) {
+                rc = PMOPT_EXIT_INPUT;
+            }
         } else if (pmopt_cli_option(argc, argv, &i, "--dp-grid-bat", &v)) {
             in_cycles = false;
             if (pmopt_cli_parse_size("--dp-grid-bat", v != NULL ? v : "", 3, 2001,

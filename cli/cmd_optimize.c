@@ -59,7 +59,7 @@ static void optimize_usage(FILE *out)
             "usage: pmopt optimize CONFIG --out RUN [--pop N] [--generations G] [--seed S]\n"
             "                      [--threads T] [--resume] [--verify-front] [--cycle FILE.csv]\n"
             "                      [--seed-params FILE.ini]... [--set SECTION.KEY=VALUE]...\n"
-            "                      [--benchmarks] [--quiet]\n\n"
+            "                      [--benchmarks] [--format csv|mat] [--quiet]\n\n"
             "NSGA-II over the controller's mode rows, boundaries and initial SoCs, each\n"
             "individual a closed-loop run of the fast fidelity on the cycle of CONFIG.\n"
             "Objectives ([objective]): f1 = the fuel's energy [kJ] (or H2 [g], J_FC [kJ]);\n"
@@ -68,6 +68,7 @@ static void optimize_usage(FILE *out)
             "i_bat_rms.  Every front row is also given at zero stored-energy change.\n"
             "Budget and bounds: [optimize] and [optimize.bounds] of CONFIG; options override.\n\n"
             "  --out RUN        run directory (new, or with --resume an interrupted one)\n"
+            "  --format mat     also front.mat and convergence.mat beside the CSVs\n"
             "  --resume         continue RUN from its checkpoint (same config; a run killed\n"
             "                   before its first checkpoint starts again)\n"
             "  --verify-front   re-simulate every front row with the dynamic fidelity\n"
@@ -243,6 +244,7 @@ int pmopt_cmd_optimize(int argc, char **argv)
     memset(&rq, 0, sizeof rq);
     pmopt_cli_sets sets = {{NULL}, 0};
     pmopt_cli_sets seeds = {{NULL}, 0};
+    bool bad_format = false;
     for (int i = 1; i < argc; ++i) {
         const char *v = NULL;
         bool bad = false;
@@ -277,6 +279,11 @@ int pmopt_cmd_optimize(int argc, char **argv)
             continue;
         } else if (strcmp(argv[i], "--verify-front") == 0) {
             rq.verify_front = true;
+            continue;
+        } else if (pmopt_cli_format_option(argc, argv, &i, "optimize", &rq.mat, &bad_format)) {
+            if (bad_format) {
+                return PMOPT_EXIT_INPUT;
+            }
             continue;
         } else if (strcmp(argv[i], "--benchmarks") == 0) {
             rq.benchmarks = true;

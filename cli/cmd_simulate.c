@@ -22,7 +22,7 @@ static void simulate_usage(FILE *out)
     fprintf(out,
             "usage: pmopt simulate CONFIG [--params FILE.ini] [--fidelity fast|dynamic]\n"
             "                      [--cycle FILE.csv] [--out DIR [--controller-trace]]\n"
-            "                      [--charge-balance]\n"
+            "                      [--format csv|mat] [--charge-balance]\n"
             "                      [--set SECTION.KEY=VALUE]...\n\n"
             "Closed loop of the online controller on the plant and cycle of CONFIG.\n"
             "--params   controller parameter file (default: the built-in non-optimal set,\n"
@@ -32,6 +32,7 @@ static void simulate_usage(FILE *out)
             "--controller-trace  also DIR/controller.csv: the controller's inputs and requests\n"
             "           at every sample, exact (%%.17g); its first four columns are the inputs of\n"
             "           'pmopt fmu''s controller FMU under their variable names\n"
+            "--format mat  also a MAT file beside each CSV (trace.mat, controller.mat)\n"
             "--charge-balance  run the set from 12 initial SoCs (battery 0.45, 0.55, 0.65,\n"
             "           0.75 x supercap 0.5, 0.65, 0.8) in the chosen fidelity, regress fuel on\n"
             "           the stored-energy change (SAE J1711 style) and on its battery and\n"
@@ -139,6 +140,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
     const char *out_dir = NULL;
     bool want_balance = false;
     bool want_ctrl_trace = false;
+    bool want_mat = false;
     pmopt_cli_sets sets = {{NULL}, 0};
     plant_fidelity fidelity = PLANT_FIDELITY_FAST;
     for (int i = 1; i < argc; ++i) {
@@ -169,6 +171,10 @@ int pmopt_cmd_simulate(int argc, char **argv)
             }
         } else if (strcmp(argv[i], "--charge-balance") == 0) {
             want_balance = true;
+        } else if (pmopt_cli_format_option(argc, argv, &i, "simulate", &want_mat, &bad)) {
+            if (bad) {
+                return PMOPT_EXIT_INPUT;
+            }
         } else if (strcmp(argv[i], "--controller-trace") == 0) {
             want_ctrl_trace = true;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
@@ -182,6 +188,9 @@ int pmopt_cmd_simulate(int argc, char **argv)
     if (config_path == NULL) {
         return pmopt_cli_usage_error("simulate", "missing CONFIG");
     }
+    if (want_mat && out_dir == NULL) {
+        return pmopt_cli_usage_error("simulate", "--format mat needs --out DIR");
+    }
     if (want_ctrl_trace && out_dir == NULL) {
         return pmopt_cli_usage_error("simulate", "--controller-trace needs --out DIR");
     }
@@ -193,6 +202,7 @@ int pmopt_cmd_simulate(int argc, char **argv)
                            .fidelity = fidelity,
                            .charge_balance = want_balance,
                            .controller_trace = want_ctrl_trace,
+                           .mat = want_mat,
                            .sets = sets.v,
                            .n_sets = sets.n};
     simulate_result *out = malloc(sizeof *out);
