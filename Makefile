@@ -43,7 +43,8 @@ LDLIBS  := $(SUNLIBS) -linih -lzip -lmatio -fopenmp -lm
 
 DEB_PKGS := libsundials-dev libinih-dev libcmocka-dev gnuplot-nox gcc-arm-none-eabi \
             libnewlib-arm-none-eabi qemu-system-arm cppcheck libzip-dev \
-            libxml2-dev zlib1g-dev libminizip-dev libxml2-utils libmatio-dev python3-scipy
+            libxml2-dev zlib1g-dev libminizip-dev libxml2-utils libmatio-dev python3-scipy \
+            pkg-config
 DEPS_STAMP := build/.deps-ok
 
 COMMON_SRC := $(wildcard common/*.c)
@@ -334,6 +335,41 @@ patterns: all
 	@echo "multi-set:      $(PATTERNS_DIR)/multiset.ini -> $(PATTERNS_DIR)/pm_multi_patterns.h"
 	@echo "evaluation:     $(PATTERNS_DIR)/evaluate/summary.md, evaluate.csv, gap.png"
 	@grep -E '^(train|heldout)_' $(PATTERNS_DIR)/evaluate.txt
+
+# make install (PREFIX, DESTDIR): the program, its man pages (from the
+# commands' own --help, scripts/manpages.sh), the configurations, the
+# controller's firmware sources and headers (to build a firmware), a host
+# library of the controller (core, multi-set and metadata; the double build)
+# and its pkg-config file 'pmopt-controller'.  tests/system/test_install.c
+# installs into a temporary DESTDIR and builds a program against it.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+BINDIR  := $(PREFIX)/bin
+LIBDIR  := $(PREFIX)/lib
+INCDIR  := $(PREFIX)/include/pmopt
+DATADIR := $(PREFIX)/share/pmopt
+MANDIR  := $(PREFIX)/share/man/man1
+CTRL_LIB := $(BUILD)/libpmopt-controller.a
+MAN_STAMP := $(BUILD)/man/.done
+$(CTRL_LIB): $(CTRL_OBJS)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+$(MAN_STAMP): $(PMOPT) scripts/manpages.sh
+	@rm -rf $(@D) && sh scripts/manpages.sh $(PMOPT) $(@D) && touch $@
+.PHONY: install
+install: $(PMOPT) $(CTRL_LIB) $(MAN_STAMP)
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCDIR) \
+	  $(DESTDIR)$(DATADIR)/controller/example $(DESTDIR)$(DATADIR)/configs $(DESTDIR)$(MANDIR)
+	install -m 755 $(PMOPT) $(DESTDIR)$(BINDIR)/pmopt
+	install -m 644 $(CTRL_LIB) $(DESTDIR)$(LIBDIR)/
+	install -m 644 $(wildcard controller/*.h) $(DESTDIR)$(INCDIR)/
+	install -m 644 $(CTRL_SRC) $(wildcard controller/*.h) controller/MISRA.md $(DESTDIR)$(DATADIR)/controller/
+	install -m 644 $(wildcard controller/example/*) $(DESTDIR)$(DATADIR)/controller/example/
+	install -m 644 $(wildcard configs/*.ini) $(DESTDIR)$(DATADIR)/configs/
+	install -m 644 $(wildcard $(BUILD)/man/*.1) $(DESTDIR)$(MANDIR)/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'"$$($(PMOPT) --version | sed 's/^pmopt //')"'|' \
+	  scripts/pmopt-controller.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/pmopt-controller.pc
+	@echo "install: $(DESTDIR)$(PREFIX) (pkg-config: pmopt-controller)"
 
 asan:
 	$(MAKE) test BUILD=build/asan FUZZ_SMOKE= CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
