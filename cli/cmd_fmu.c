@@ -30,6 +30,9 @@ static void fmu_usage(FILE *out)
             "Inputs i_board_A, soc_bat, soc_sc; outputs i_fc_A, i_bat_A, i_sc_A, mode, status,\n"
             "bat_saturated; every LUT value and SoC boundary a tunable parameter (unit, min,\n"
             "max); a fixed communication step, the set's ts_s.\n"
+            "PARAMS.ini may also be a multi-set file ('pmopt patterns'): the N sets (parameters\n"
+            "setK.*) and the drive-pattern recognizer, with the speed v_mps as an input and the\n"
+            "set in use, active_set, as an output.\n"
             "With --plant, the closed loop of CONFIG instead: vehicle speed v_mps and road grade\n"
             "grade_frac in; the backward vehicle, the controller (the set of --params, default\n"
             "the built-in non-optimal one) and the fast plant inside; soc_bat, soc_sc, fuel_kJ,\n"
@@ -129,7 +132,7 @@ int pmopt_cmd_fmu(int argc, char **argv)
     }
     printf("out=%s\nkind=%s\nmodel_identifier=%s\nfmi=%u.0\nreal=%s\ntoken=%s\ncompiler=%s\n"
            "params_checksum=0x%016llx\n",
-           rq.out_path, plant ? "closed loop" : "controller", res.model_identifier, rq.fmi_version,
+           rq.out_path, res.kind, res.model_identifier, rq.fmi_version,
            rq.real_bits == 32u ? "float" : "double", res.token, res.compiler,
            res.params_checksum);
     return PMOPT_EXIT_OK;

@@ -31,7 +31,7 @@ static uint64_t fnv_text(uint64_t h, const char *s)
 
 void cg_fmu_make_token(cg_fmu_options *o, const pm_params *p)
 {
-    uint64_t a = cg_checksum_real(p, o->real_bits);
+    uint64_t a = o->n_sets > 1u ? o->multi_checksum : cg_checksum_real(p, o->real_bits);
     char v[64];
     snprintf(v, sizeof v, "fmi%u real%u kind%d config%016llx", o->fmi_version, o->real_bits,
              (int)o->kind, (unsigned long long)o->config_hash);
@@ -91,6 +91,12 @@ static void emit_description(cg_out *o, const cg_fmu_options *opt)
                    "of configuration ");
         xml_attr(o, opt->config_name);
         cg_emit(o, " (FNV-1a 64 %016llx); parameter set ", (unsigned long long)opt->config_hash);
+    } else if (opt->n_sets > 1u) {
+        cg_emit(o, "  description=\"pmopt multi-set controller FMU: %zu parameter sets of the "
+                   "rule-based online power management of Moulik and Soeffker (Energies 2016) and "
+                   "the drive-pattern recognizer that chooses among them (input v_mps), "
+                   "controller/ built with the generated header; %s build; multi-set file ",
+                opt->n_sets, opt->real_bits == 32u ? "binary32 (float)" : "binary64 (double)");
     } else {
         cg_emit(o, "  description=\"pmopt controller FMU: the rule-based online power management "
                    "of Moulik and Soeffker (Energies 2016), controller/ built with the generated "
@@ -118,6 +124,7 @@ typedef struct fmu_var {
 #define CG_AS_FMU_VAR(id, vr, name, type, caus, unit, desc) {vr, name, type, caus, unit, desc},
 static const fmu_var ctrl_vars[] = {PMFMU_CTRL_VARS(CG_AS_FMU_VAR)};
 static const fmu_var loop_vars[] = {PMFMU_LOOP_VARS(CG_AS_FMU_VAR)};
+static const fmu_var multi_vars[] = {PMFMU_CTRL_VARS(CG_AS_FMU_VAR) PMFMU_MULTI_VARS(CG_AS_FMU_VAR)};
 
 /* The fixed variables of the model kind. */
 static const fmu_var *kind_vars(const cg_fmu_options *o, size_t *n)
@@ -125,6 +132,10 @@ static const fmu_var *kind_vars(const cg_fmu_options *o, size_t *n)
     if (o->kind == CG_FMU_LOOP) {
         *n = sizeof loop_vars / sizeof loop_vars[0];
         return loop_vars;
+    }
+    if (o->n_sets > 1u) {
+        *n = sizeof multi_vars / sizeof multi_vars[0];
+        return multi_vars;
     }
     *n = sizeof ctrl_vars / sizeof ctrl_vars[0];
     return ctrl_vars;
@@ -209,9 +220,16 @@ static void emit_fixed_var(cg_out *o, const cg_fmu_options *opt, const fmu_var *
 }
 
 /* Field i of the set as a parameter (or, for ts_s, a constant). */
-static void emit_param(cg_out *o, const cg_fmu_options *opt, const pm_params *p, size_t i)
+static void emit_param(cg_out *o, const cg_fmu_options *opt, const pm_params *p, size_t set,
+                       size_t i)
 {
     const pm_field_desc *fd = pm_field(i);
+    char name[160];
+    if (opt->n_sets > 1u) {
+        snprintf(name, sizeof name, "set%zu.%s", set + 1u, fd->name);
+    } else {
+        snprintf(name, sizeof name, "%s", fd->name);
+    }
     char desc[512];
     cg_field_describe(i, desc, sizeof desc);
     const bool is_ts = i == PM_FIELD_TS;
@@ -221,15 +239,15 @@ static void emit_param(cg_out *o, const cg_fmu_options *opt, const pm_params *p,
     double lo = 0.0, hi = 0.0;
     (void)cg_a2l_limits(i, opt->real_bits, &lo, &hi);
     const double big = opt->real_bits == 32u ? 3.4028234663852886e38 : 1.7976931348623157e308;
-    const unsigned vr = PMFMU_VR_SET(0) + (unsigned)i;
+    const unsigned vr = PMFMU_VR_SET(set) + (unsigned)i;
     if (opt->fmi_version == 3u) {
         cg_emit(o, "    <Float64 name=\"%s\" valueReference=\"%u\" causality=\"%s\" "
                    "variability=\"%s\" start=\"%.17g\"",
-                fd->name, vr, caus, var, field_value(p, i, opt->real_bits));
+                name, vr, caus, var, field_value(p, i, opt->real_bits));
     } else {
         cg_emit(o, "    <ScalarVariable name=\"%s\" valueReference=\"%u\" causality=\"%s\" "
                    "variability=\"%s\" description=\"",
-                fd->name, vr, caus, var);
+                name, vr, caus, var);
         xml_attr(o, desc);
         cg_emit(o, "\">\n      <Real start=\"%.17g\"", field_value(p, i, opt->real_bits));
     }
@@ -376,8 +394,12 @@ pmo_status cg_fmu_write_model_description(FILE *fp, const pm_params *p, const cg
     for (size_t k = 0; k < n_vars; ++k) {
         emit_fixed_var(&o, opt, &vars[k]);
     }
-    for (size_t i = 0; i < PM_N_FIELDS; ++i) {
-        emit_param(&o, opt, p, i);
+    const size_t n_sets = opt->n_sets > 1u ? opt->n_sets : 1u;
+    for (size_t k = 0; k < n_sets; ++k) {
+        const pm_params *pk = opt->n_sets > 1u ? opt->sets[k] : p;
+        for (size_t i = 0; i < PM_N_FIELDS; ++i) {
+            emit_param(&o, opt, pk, k, i);
+        }
     }
     if (opt->kind == CG_FMU_LOOP) {
         emit_soc0(&o, opt, PMFMU_VR_L_SOC_BAT0, "soc_bat_init", opt->soc_bat_start,
@@ -456,9 +478,15 @@ pmo_status cg_fmu_write_model_header(FILE *fp, const cg_fmu_options *opt, const 
                 " * declares.  Written by %s; do not edit.\n */\n"
                 "#ifndef PMFMU_MODEL_H\n#define PMFMU_MODEL_H\n\n#include \"%s\"\n\n",
             params_header, opt->generator != NULL ? opt->generator : "pmopt fmu", params_header);
-    cg_emit(&o, "#define PMFMU_MODEL_IDENTIFIER \"%s\"\n#define PMFMU_TOKEN \"%s\"\n"
-                "#define PMFMU_PARAMS %s_params\n",
-            id, opt->token, id);
+    cg_emit(&o, "#define PMFMU_MODEL_IDENTIFIER \"%s\"\n#define PMFMU_TOKEN \"%s\"\n", id,
+            opt->token);
+    if (opt->n_sets > 1u) {
+        cg_emit(&o, "#define PMFMU_MULTI 1\n#define PMFMU_N_SETS %zu\n"
+                    "#define PMFMU_MULTI_PARAMS %s_multi\n#define PMFMU_PARAMS %s_set_1\n",
+                opt->n_sets, id, id);
+    } else {
+        cg_emit(&o, "#define PMFMU_N_SETS 1\n#define PMFMU_PARAMS %s_params\n", id);
+    }
     cg_emit(&o, "#define PMFMU_SOC_BAT_START %a\n#define PMFMU_SOC_SC_START %a\n",
             opt->soc_bat_start, opt->soc_sc_start);
     cg_emit(&o, "#define PMFMU_STEP_S %a /* the communication step, binary64 */\n",

@@ -36,6 +36,7 @@
 #include <stdio.h>
 
 #include "pm.h"
+#include "pm_multi.h"
 #include "pmo_status.h"
 
 /* Longest model identifier: it is also the codegen symbol (CG_SYMBOL_MAX). */
@@ -63,6 +64,10 @@ typedef struct cg_fmu_options {
     const char *config_name;      /* CG_FMU_LOOP: the configuration's name and hash */
     uint64_t config_hash;
     double grade_start;           /* CG_FMU_LOOP: the grade input's start (the config's) */
+    size_t n_sets;                /* CG_FMU_CTRL: 0 or 1 one set; 2 .. PM_MULTI_MAX_SETS the
+                                     multi-set controller with its recognizer (sets[]) */
+    const pm_params *sets[PM_MULTI_MAX_SETS];
+    uint64_t multi_checksum;      /* cg_multi_checksum of the multi-set parameters */
     const char *const *sources;   /* the files in sources/ that are compiled, in order */
     const bool *source_c11;       /* each one's language: C11 (true) or C99 */
     size_t n_sources;

@@ -13,6 +13,14 @@
  * another step would change the controller.
  *
  * Parameters: the set's fields, tunable, fixed or constant (pmfmu_pset.h).
+ *
+ * The multi-set FMU (PMFMU_MULTI, from a multi-set file): the N sets of
+ * controller/pm_multi.h and the drive-pattern recognizer, which reads the
+ * speed input v_mps every step and chooses the set (output active_set,
+ * 1..N); pm_multi_step in place of pm_step.  Set K's fields are at
+ * PMFMU_VR_SET(K - 1) + i, named "setK.<field>"; all sets are validated
+ * together (pm_multi_validate: the same fixed settings) when a step starts
+ * after a change.
  * In the float build (PM_REAL_FLOAT) every output is a binary32 value
  * widened exactly.
  */
@@ -24,6 +32,9 @@
 #include <string.h>
 
 #include "pm_core.h"
+#if defined(PMFMU_MULTI)
+#include "pm_multi.h"
+#endif
 #include "pmfmu_base.h"
 #include "pmfmu_model.h"
 #include "pmfmu_pset.h"
@@ -31,23 +42,51 @@
 
 struct pmfmu {
     pmfmu_base b;
-    pm_params p;          /* the working set: the generated one, then what was set */
+    pm_params p[PMFMU_N_SETS]; /* the working sets: the generated ones, then what was set */
     bool p_changed;       /* validated at the next step */
+#if defined(PMFMU_MULTI)
+    pm_multi_params mp;   /* its sets point at p[] */
+    pm_multi_state ms;
+    pm_real v_mps;        /* the recognizer's input */
+#else
     pm_state st;
+#endif
     pm_inputs in;
     pm_outputs out;
     pm_status last;       /* pm_step's status of the last step */
     char exact[3][48];    /* the requests as "%a" */
 };
 
+/* The multi-set parameters point at the instance's own sets. */
+static void pmfmu_bind_sets(pmfmu *m)
+{
+#if defined(PMFMU_MULTI)
+    for (size_t k = 0; k < (size_t)PMFMU_N_SETS; ++k) {
+        m->mp.sets[k] = &m->p[k];
+    }
+#else
+    (void)m;
+#endif
+}
+
 static void pmfmu_start_values(pmfmu *m)
 {
-    m->p = PMFMU_PARAMS;
+#if defined(PMFMU_MULTI)
+    m->mp = PMFMU_MULTI_PARAMS;
+    for (size_t k = 0; k < (size_t)PMFMU_N_SETS; ++k) {
+        m->p[k] = *PMFMU_MULTI_PARAMS.sets[k];
+    }
+    memset(&m->ms, 0, sizeof m->ms);
+    m->v_mps = (pm_real)0;
+#else
+    m->p[0] = PMFMU_PARAMS;
+    memset(&m->st, 0, sizeof m->st);
+#endif
+    pmfmu_bind_sets(m);
     m->p_changed = false;
     m->in.i_board_A = (pm_real)0;
     m->in.soc_bat = (pm_real)PMFMU_SOC_BAT_START;
     m->in.soc_sc = (pm_real)PMFMU_SOC_SC_START;
-    memset(&m->st, 0, sizeof m->st);
     memset(&m->out, 0, sizeof m->out);
     m->out.mode = PM_MODE_NONE;
     m->last = PM_OK;
@@ -86,17 +125,52 @@ int pmfmu_enter_init(pmfmu *m, double t_start_s)
     return pmfmu_base_enter_init(&m->b, t_start_s);
 }
 
+/* Every set validated (and, for several, pm_multi_validate); clears
+ * p_changed. */
+static int pmfmu_validate_sets(pmfmu *m, const char *function)
+{
+    for (size_t k = 0; k < (size_t)PMFMU_N_SETS; ++k) {
+        char what[96];
+        if (PMFMU_N_SETS > 1) {
+            (void)snprintf(what, sizeof what, "%s (set %zu)", function, k + 1u);
+        } else {
+            (void)snprintf(what, sizeof what, "%s", function);
+        }
+        bool changed = true;
+        if (pmfmu_pset_validate(&m->b, &m->p[k], &changed, what) != PMFMU_OK) {
+            return PMFMU_ERROR;
+        }
+    }
+#if defined(PMFMU_MULTI)
+    uint32_t bad_set = 0;
+    size_t bad_field = 0;
+    pm_status s = pm_multi_validate(&m->mp, &bad_set, &bad_field);
+    if (s != PM_OK) {
+        return pmfmu_logf(&m->b, PMFMU_ERROR,
+                          "%s: set %u, field %s: %s (expected sets with the same fixed settings "
+                          "ts_s, i_deadband_A, i_hyst_A, soc_hyst)",
+                          function, (unsigned)bad_set + 1u, pmfmu_pset_name(bad_field),
+                          pmfmu_pm_status_text(s));
+    }
+#endif
+    m->p_changed = false;
+    return PMFMU_OK;
+}
+
 int pmfmu_exit_init(pmfmu *m)
 {
     int st = pmfmu_base_phase(&m->b, PMFMU_IN(PMFMU_INIT), "exitInitializationMode");
     if (st != PMFMU_OK) {
         return st;
     }
-    if ((st = pmfmu_pset_validate(&m->b, &m->p, &m->p_changed, "exitInitializationMode")) !=
-        PMFMU_OK) {
+    if (pmfmu_validate_sets(m, "exitInitializationMode") != PMFMU_OK) {
         return pmfmu_base_fail(&m->b);
     }
-    (void)pm_init(&m->st, &m->p, NULL);
+#if defined(PMFMU_MULTI)
+    (void)pm_multi_init(&m->ms, &m->mp, NULL, NULL);
+#else
+    (void)pm_init(&m->st, &m->p[0], NULL);
+#endif
     m->b.phase = PMFMU_STEP;
     return PMFMU_OK;
 }
@@ -117,11 +191,14 @@ int pmfmu_do_step(pmfmu *m, double t_s, double h_s)
     if (st != PMFMU_OK) {
         return st;
     }
-    if (m->p_changed &&
-        pmfmu_pset_validate(&m->b, &m->p, &m->p_changed, "doStep") != PMFMU_OK) {
+    if (m->p_changed && pmfmu_validate_sets(m, "doStep") != PMFMU_OK) {
         return pmfmu_base_fail(&m->b);
     }
-    m->last = pm_step(&m->st, &m->p, &m->in, &m->out);
+#if defined(PMFMU_MULTI)
+    m->last = pm_multi_step(&m->ms, &m->mp, &m->in, m->v_mps, &m->out);
+#else
+    m->last = pm_step(&m->st, &m->p[0], &m->in, &m->out);
+#endif
     m->b.k += 1u;
     if (m->last != PM_OK) {
         return pmfmu_logf(&m->b, PMFMU_WARNING,
@@ -140,13 +217,17 @@ static int pmfmu_unknown(const pmfmu *m, const char *function, unsigned vr)
 
 int pmfmu_get_real(pmfmu *m, unsigned vr, double *v)
 {
-    size_t i = pmfmu_pset_index(vr);
+    size_t set = 0;
+    size_t i = pmfmu_pset_locate(vr, (size_t)PMFMU_N_SETS, &set);
     if (i < (size_t)PM_N_FIELDS) {
-        *v = (double)*pmfmu_pset_field(&m->p, i);
+        *v = (double)*pmfmu_pset_field(&m->p[set], i);
         return PMFMU_OK;
     }
     switch (vr) {
     case PMFMU_VR_TIME: *v = pmfmu_base_time_s(&m->b); break;
+#if defined(PMFMU_MULTI)
+    case PMFMU_VR_V: *v = (double)m->v_mps; break;
+#endif
     case PMFMU_VR_I_BOARD: *v = (double)m->in.i_board_A; break;
     case PMFMU_VR_SOC_BAT: *v = (double)m->in.soc_bat; break;
     case PMFMU_VR_SOC_SC: *v = (double)m->in.soc_sc; break;
@@ -166,11 +247,15 @@ int pmfmu_set_real(pmfmu *m, unsigned vr, double v)
     if (st != PMFMU_OK) {
         return st;
     }
-    size_t i = pmfmu_pset_index(vr);
+    size_t set = 0;
+    size_t i = pmfmu_pset_locate(vr, (size_t)PMFMU_N_SETS, &set);
     if (i < (size_t)PM_N_FIELDS) {
-        return pmfmu_pset_set(&m->b, &m->p, &m->p_changed, i, v);
+        return pmfmu_pset_set(&m->b, &m->p[set], &m->p_changed, i, v);
     }
     switch (vr) {
+#if defined(PMFMU_MULTI)
+    case PMFMU_VR_V: m->v_mps = (pm_real)v; break;
+#endif
     case PMFMU_VR_I_BOARD: m->in.i_board_A = (pm_real)v; break;
     case PMFMU_VR_SOC_BAT: m->in.soc_bat = (pm_real)v; break;
     case PMFMU_VR_SOC_SC: m->in.soc_sc = (pm_real)v; break;
@@ -184,6 +269,9 @@ int pmfmu_get_int(pmfmu *m, unsigned vr, int32_t *v)
     switch (vr) {
     case PMFMU_VR_MODE: *v = (int32_t)m->out.mode; break;
     case PMFMU_VR_STATUS: *v = (int32_t)m->last; break;
+#if defined(PMFMU_MULTI)
+    case PMFMU_VR_ACTIVE_SET: *v = (int32_t)m->ms.rec.active + 1; break;
+#endif
     default: return pmfmu_unknown(m, "getInteger", vr);
     }
     return PMFMU_OK;
@@ -244,6 +332,9 @@ int pmfmu_state_save(pmfmu *m, void *buf, size_t size)
 int pmfmu_state_load(pmfmu *m, const void *buf, size_t size)
 {
     int st = pmfmu_base_state_load(&m->b, m, sizeof *m, buf, size);
+    if (st == PMFMU_OK) {
+        pmfmu_bind_sets(m); /* pointers into the instance */
+    }
     return st;
 }
 

@@ -245,7 +245,7 @@ static double pmfmu_fuel_kJ(const pmfmu *m)
 
 int pmfmu_get_real(pmfmu *m, unsigned vr, double *v)
 {
-    size_t i = pmfmu_pset_index(vr);
+    size_t i = pmfmu_pset_locate(vr, 1u, NULL);
     if (i < (size_t)PM_N_FIELDS) {
         *v = (double)*pmfmu_pset_field(&m->p, i);
         return PMFMU_OK;
@@ -279,7 +279,7 @@ int pmfmu_set_real(pmfmu *m, unsigned vr, double v)
     if (st != PMFMU_OK) {
         return st;
     }
-    size_t i = pmfmu_pset_index(vr);
+    size_t i = pmfmu_pset_locate(vr, 1u, NULL);
     if (i < (size_t)PM_N_FIELDS) {
         return pmfmu_pset_set(&m->b, &m->p, &m->p_changed, i, v);
     }

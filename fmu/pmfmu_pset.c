@@ -58,10 +58,15 @@ pm_real *pmfmu_pset_field(pm_params *p, size_t i)
     return v;
 }
 
-size_t pmfmu_pset_index(unsigned vr)
+size_t pmfmu_pset_locate(unsigned vr, size_t n_sets, size_t *set)
 {
-    if (vr >= PMFMU_VR_SET(0) && vr - PMFMU_VR_SET(0) < (unsigned)PM_N_FIELDS) {
-        return (size_t)(vr - PMFMU_VR_SET(0));
+    unsigned k = vr / PMFMU_VR_SET_STRIDE;
+    unsigned i = vr % PMFMU_VR_SET_STRIDE;
+    if (k >= 1u && (size_t)(k - 1u) < n_sets && i < (unsigned)PM_N_FIELDS) {
+        if (set != NULL) {
+            *set = (size_t)(k - 1u);
+        }
+        return (size_t)i;
     }
     return (size_t)PM_N_FIELDS;
 }

@@ -23,8 +23,9 @@
 /* Field i of the set (NULL for a bad index). */
 pm_real *pmfmu_pset_field(pm_params *p, size_t i);
 
-/* The field a value reference names, or PM_N_FIELDS. */
-size_t pmfmu_pset_index(unsigned vr);
+/* The field a value reference names, or PM_N_FIELDS; '*set' (may be
+ * NULL) its set, 0 .. n_sets - 1 (value references PMFMU_VR_SET(set) + i). */
+size_t pmfmu_pset_locate(unsigned vr, size_t n_sets, size_t *set);
 
 /* The field's name (pm_meta's, from the generated model header). */
 const char *pmfmu_pset_name(size_t i);

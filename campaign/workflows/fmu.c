@@ -13,11 +13,13 @@
 #include <string.h>
 
 #include "cg_fmu.h"
+#include "cg_multi.h"
 #include "codegen.h"
 #include "config.h"
 #include "fmu_build.h"
 #include "fmu_sources.h"
 #include "fmu_zip.h"
+#include "multiset.h"
 #include "params_io.h"
 #include "pmo_version.h"
 
@@ -34,6 +36,11 @@ static const fmu_src ctrl_sources[] = {
     {"pm_ctrl.c", false},    {"pm_modes.c", false},   {"pm_valid.c", false},
     {"pmfmu_base.c", false}, {"pmfmu_pset.c", false}, {"pmfmu_ctrl.c", false},
 };
+static const fmu_src multi_sources[] = {
+    {"pm_ctrl.c", false},    {"pm_modes.c", false},   {"pm_valid.c", false},
+    {"pm_multi.c", false},   {"pm_rec.c", false},     {"pmfmu_base.c", false},
+    {"pmfmu_pset.c", false}, {"pmfmu_ctrl.c", false},
+};
 static const fmu_src loop_sources[] = {
     {"pm_ctrl.c", false},    {"pm_modes.c", false},   {"pm_valid.c", false},
     {"pmfmu_base.c", false}, {"pmfmu_pset.c", false}, {"pmfmu_loop.c", true},
@@ -44,8 +51,8 @@ static const fmu_src loop_sources[] = {
     {"pmo_util.c", true},
 };
 static const char *const ctrl_headers[] = {"pm.h",         "pm_core.h",    "pm_meta.h",
-                                           "pmfmu.h",      "pmfmu_base.h", "pmfmu_pset.h",
-                                           "pmfmu_vars.h"};
+                                           "pm_multi.h",   "pmfmu.h",      "pmfmu_base.h",
+                                           "pmfmu_pset.h", "pmfmu_vars.h"};
 static const char *const loop_headers[] = {
     "plant_fast.h", "plant_params.h", "battery.h", "supercap.h",  "fuelcell.h", "dcdc.h",
     "rc_branch.h",  "vehicle.h",      "cycle.h",   "lut.h",       "pmo_status.h", "pmo_io.h",
@@ -70,6 +77,8 @@ typedef struct fmu_job {
     bool source_c11[FMU_MAX_SOURCES];
     size_t n_sources;
     pmopt_config *cfg;                    /* the closed loop's configuration, or NULL */
+    pmopt_multiset *ms;                   /* a multi-set file's sets and recognizer, or NULL */
+    pm_multi_params mp;                   /* its parameters (pointing into ms) */
     const char *entries[FMU_MAX_ENTRIES]; /* the archive's files */
     char entry_text[FMU_MAX_ENTRIES][192];
     size_t n_entries;
@@ -102,12 +111,55 @@ static void add_entry(fmu_job *j, const char *fmt, const char *a, const char *b)
     j->n_entries++;
 }
 
+/* A multi-set file (multiset.h): its sets and recognizer; the first set
+ * stands for the fixed settings and the start SoCs. */
+static pmo_status fmu_read_multiset(fmu_job *j, pmo_err *err)
+{
+    if (strlen(j->id) > CG_MULTI_SYMBOL_MAX) {
+        return pmo_fail(err, PMO_ERR_ARG, "--out: model identifier '%s' is longer than %d "
+                                          "characters (expected a shorter name for a multi-set "
+                                          "FMU)",
+                        j->id, CG_MULTI_SYMBOL_MAX);
+    }
+    j->ms = calloc(1, sizeof *j->ms);
+    if (j->ms == NULL) {
+        return pmo_fail(err, PMO_ERR_NOMEM, "fmu: out of memory");
+    }
+    pmo_status st = multiset_read(j->rq->params_path, j->ms, err);
+    if (st != PMO_OK) {
+        return pmo_as_input_error(st, err);
+    }
+    multiset_params(j->ms, &j->mp);
+    j->pf = j->ms->sets[0];
+    snprintf(j->pf.provenance, sizeof j->pf.provenance, "%s", j->ms->source);
+    j->params_hash = j->ms->file_hash;
+    for (size_t k = 0; j->rq->real_bits == 32u && k < j->ms->n_classes; ++k) {
+        size_t bad = 0;
+        if (!cg_float_ok(&j->ms->sets[k].design.ctrl, &bad)) {
+            const pm_field_desc *fd = pm_field(bad);
+            return pmo_fail(err, PMO_ERR_PARSE, "%s:0: class %zu: parameter %s is not valid when "
+                                                "rounded to binary32 (expected sets the float "
+                                                "build can hold)",
+                            j->rq->params_path, k + 1u, fd != NULL ? fd->name : "?");
+        }
+    }
+    return PMO_OK;
+}
+
 /* The parameter set (and for the closed loop the configuration), read
  * and checked. */
 static pmo_status fmu_read_set(fmu_job *j, pmo_err *err)
 {
     const fmu_request *rq = j->rq;
     pmo_status st;
+    if (rq->config_path == NULL && multiset_is_file(rq->params_path)) {
+        return fmu_read_multiset(j, err);
+    }
+    if (rq->config_path != NULL && rq->params_path != NULL && multiset_is_file(rq->params_path)) {
+        return pmo_fail(err, PMO_ERR_ARG, "%s:0: a multi-set file (expected one parameter set "
+                                          "for the closed loop of --plant)",
+                        rq->params_path);
+    }
     if (rq->config_path == NULL) {
         if ((st = pmopt_params_read(rq->params_path, NULL, &j->pf, err)) != PMO_OK ||
             (st = pmopt_config_file_hash(rq->params_path, &j->params_hash, err)) != PMO_OK) {
@@ -195,8 +247,32 @@ static pmo_status stage_text(const fmu_job *j, const char *rel, fmu_emit_fn emit
     return st;
 }
 
+/* The multi-set header of cg_multi.h (symbol: the model identifier). */
+static pmo_status emit_multi_header(FILE *fp, const fmu_job *j, pmo_err *err)
+{
+    const char *base = strrchr(j->rq->params_path, '/');
+    cg_multi_options o = {
+        .symbol = j->id,
+        .generator = j->opt.generator,
+        .file_name = base != NULL ? base + 1 : j->rq->params_path,
+        .has_hash = true,
+        .hash = j->ms->file_hash,
+        .provenance = j->ms->source,
+        .real_bits = j->rq->real_bits,
+    };
+    for (size_t k = 0; k < j->ms->n_classes; ++k) {
+        o.set_name[k] = j->ms->params[k];
+        o.set_hash[k] = j->ms->set_hash[k];
+        o.set_provenance[k] = j->ms->sets[k].provenance;
+    }
+    return cg_write_multi_header(fp, &j->mp, &o, err);
+}
+
 static pmo_status emit_params_header(FILE *fp, const fmu_job *j, pmo_err *err)
 {
+    if (j->ms != NULL) {
+        return emit_multi_header(fp, j, err);
+    }
     const char *pname = j->rq->params_path != NULL ? j->rq->params_path : "nonoptimal";
     const char *base = strrchr(pname, '/');
     cg_options o = {
@@ -366,9 +442,12 @@ static pmo_status fmu_compile(fmu_job *j, pmo_err *err)
 /* The sources of the job's kind, and the FMI adapter of its version. */
 static void fmu_pick_sources(fmu_job *j)
 {
-    const fmu_src *src = j->cfg != NULL ? loop_sources : ctrl_sources;
-    size_t n = j->cfg != NULL ? sizeof loop_sources / sizeof loop_sources[0]
-                              : sizeof ctrl_sources / sizeof ctrl_sources[0];
+    const fmu_src *src = j->cfg != NULL  ? loop_sources
+                         : j->ms != NULL ? multi_sources
+                                         : ctrl_sources;
+    size_t n = j->cfg != NULL  ? sizeof loop_sources / sizeof loop_sources[0]
+               : j->ms != NULL ? sizeof multi_sources / sizeof multi_sources[0]
+                               : sizeof ctrl_sources / sizeof ctrl_sources[0];
     j->n_sources = 0;
     for (size_t k = 0; k < n; ++k) {
         j->source_c11[j->n_sources] = src[k].c11;
@@ -409,7 +488,14 @@ pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
             .sources = j->sources,
             .source_c11 = j->source_c11,
             .n_sources = j->n_sources,
+            .n_sets = j->ms != NULL ? j->ms->n_classes : 1u,
         };
+        if (j->ms != NULL) {
+            for (size_t k = 0; k < j->ms->n_classes; ++k) {
+                j->opt.sets[k] = j->mp.sets[k];
+            }
+            j->opt.multi_checksum = cg_multi_checksum(&j->mp, rq->real_bits);
+        }
         cg_fmu_make_token(&j->opt, &j->pf.design.ctrl);
         st = fmu_stage_create(j->stage, sizeof j->stage, err);
     }
@@ -418,14 +504,21 @@ pmo_status campaign_fmu(const fmu_request *rq, fmu_result *res, pmo_err *err)
         st = fmu_zip_write(rq->out_path, j->stage, j->entries, j->n_entries, err);
     }
     if (st == PMO_OK && res != NULL) {
+        snprintf(res->kind, sizeof res->kind, "%s",
+                 j->cfg != NULL  ? "closed loop"
+                 : j->ms != NULL ? "multi-set controller"
+                                 : "controller");
         snprintf(res->model_identifier, sizeof res->model_identifier, "%s", j->id);
         snprintf(res->token, sizeof res->token, "%s", j->opt.token);
         snprintf(res->compiler, sizeof res->compiler, "%s", j->compiler);
-        res->params_checksum = (unsigned long long)cg_checksum_real(&j->pf.design.ctrl,
-                                                                    rq->real_bits);
+        res->params_checksum =
+            (unsigned long long)(j->ms != NULL ? j->opt.multi_checksum
+                                               : cg_checksum_real(&j->pf.design.ctrl,
+                                                                  rq->real_bits));
     }
     fmu_stage_remove(j->stage);
     free(j->cfg);
+    free(j->ms);
     free(j);
     return st;
 }

@@ -16,6 +16,11 @@
  * ID, the model identifier, is the out name's base name without ".fmu"
  * (characters other than letters, digits and '_' replaced by '_').
  *
+ * A multi-set file (multiset.h, 'pmopt patterns') gives the multi-set
+ * controller of controller/pm_multi.h: its N sets (parameters "setK.*")
+ * and the drive-pattern recognizer, with the speed v_mps as a further
+ * input and the set in use, active_set, as a further output.
+ *
  * With a configuration (config_path) the FMU is the closed loop instead
  * (fmu/pmfmu_loop.c): the vehicle's speed and the road's grade in; the
  * backward vehicle, the controller with the set and the fast plant of the
@@ -63,6 +68,7 @@ typedef struct fmu_request {
 } fmu_request;
 
 typedef struct fmu_result {
+    char kind[32];           /* "controller", "multi-set controller" or "closed loop" */
     char model_identifier[64];
     char token[64];
     char compiler[1024];     /* the compiler run */

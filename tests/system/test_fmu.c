@@ -18,6 +18,10 @@
  *   - the closed-loop FMU (pmopt fmu CONFIG --plant) over the NEDC's speed
  *     at every sample gives simulate's fuel and SoCs within the tolerances
  *     of its one-step load delay (FMU_LOOP_*);
+ *   - the multi-set FMU of a two-class file returns, with the NEDC's speed
+ *     as the recognizer's input, the multi-set controller's requests and
+ *     sets (fmu_replay_main.c with the multi-set header) bit for bit, and
+ *     switches sets on the way;
  *   - a tunable parameter set with fmusim's --start-value changes the
  *     outputs as the same change in the parameter file does (bit for bit
  *     against simulate of the changed file, and different from before);
@@ -78,6 +82,7 @@ typedef struct fmu_row {
     int sat;
     char out_text[3][32]; /* the FMU's Float64 outputs as fmusim printed them */
     int status;
+    int set;              /* the set in use (multi-set), 1 otherwise */
 } fmu_row;
 
 typedef struct fmu_trace {
@@ -135,8 +140,8 @@ static void read_controller_csv(const char *path, fmu_trace *t)
     assert_true(t->n > 100000u); /* the NEDC at 0.01 s */
 }
 
-/* The column of 'name' in fmusim's quoted CSV header. */
-static int column_of(const char *header, const char *name)
+/* The column of 'name' in fmusim's quoted CSV header, or -1. */
+static int column_find(const char *header, const char *name)
 {
     char quoted[64];
     snprintf(quoted, sizeof quoted, "\"%s\"", name);
@@ -151,8 +156,17 @@ static int column_of(const char *header, const char *name)
             ++p;
         }
     }
-    fail_msg("fmusim output has no column %s", name);
     return -1;
+}
+
+/* The column of 'name', which must be there. */
+static int column_of(const char *header, const char *name)
+{
+    int col = column_find(header, name);
+    if (col < 0) {
+        fail_msg("fmusim output has no column %s", name);
+    }
+    return col;
 }
 
 /* Row 'line' of fmusim's output into r->out (from the exact strings),
@@ -191,6 +205,8 @@ static void parse_fmusim_row(const char *header, const char *line, fmu_row *r)
     r->mode = atoi(field[cols[3]]);
     r->sat = atoi(field[cols[4]]);
     r->status = atoi(field[cols[5]]);
+    int set_col = column_find(header, "active_set");
+    r->set = set_col >= 0 ? atoi(field[set_col]) : 1;
 }
 
 /* Writes the input row of sample k (its time written by the runner). */
@@ -297,7 +313,8 @@ static void assert_same_requests(const fmu_trace *got, const fmu_trace *want, bo
     size_t differ = 0;
     for (size_t k = 0; k < want->n; ++k) {
         const fmu_row *g = &got->rows[k], *w = &want->rows[k];
-        bool same = g->mode == w->mode && g->sat == w->sat && g->status == 0;
+        bool same = g->mode == w->mode && g->sat == w->sat && g->status == 0 &&
+                    (w->set == 0 || g->set == w->set);
         for (size_t j = 0; j < 3; ++j) {
             same = same && bits_of(g->out[j]) == bits_of(w->out[j]);
             if (check_text) {
@@ -318,11 +335,13 @@ static void assert_same_requests(const fmu_trace *got, const fmu_trace *want, bo
     }
 }
 
-/* The replay program for 'params' in the build 'float_build' run on the
- * trace's inputs: the controller's requests of that build into 'out'. */
-static void replay(const char *params, bool float_build, const fmu_trace *in, fmu_trace *out)
+/* The replay program for 'params' (a parameter or multi-set file) in the
+ * build 'float_build' run on the trace's inputs: the controller's requests
+ * of that build into 'out'. */
+static void replay(const char *params, bool float_build, bool multi, const fmu_trace *in,
+                   fmu_trace *out)
 {
-    const char *tag = float_build ? "f32" : "f64";
+    const char *tag = multi ? "multi" : float_build ? "f32" : "f64";
     char hdr[1024], exe[1024], csv[1024], res[1024];
     snprintf(hdr, sizeof hdr, "%s/rp_%s.h", T.dir, tag);
     snprintf(exe, sizeof exe, "%s/rp_%s", T.dir, tag);
@@ -332,10 +351,11 @@ static void replay(const char *params, bool float_build, const fmu_trace *in, fm
                         hdr, float_build ? "--real float" : ""),
                      0);
     assert_int_equal(sh("cc " STRICT_FLAGS " -DPM_FIRMWARE_ONLY %s -I. -Icontroller "
-                        "'-DRP_HEADER=\"%s\"' -DRP_PARAMS=rp_params controller/pm_ctrl.c "
-                        "controller/pm_modes.c controller/pm_valid.c tests/fmu_replay_main.c "
-                        "-o '%s'",
-                        float_build ? "-DPM_REAL_FLOAT" : "", hdr, exe),
+                        "'-DRP_HEADER=\"%s\"' %s controller/pm_ctrl.c "
+                        "controller/pm_modes.c controller/pm_valid.c controller/pm_multi.c "
+                        "controller/pm_rec.c tests/fmu_replay_main.c -o '%s'",
+                        float_build ? "-DPM_REAL_FLOAT" : "", hdr,
+                        multi ? "-DRP_MULTI=rp_multi" : "-DRP_PARAMS=rp_params", exe),
                      0);
     assert_int_equal(sh("'%s' < '%s' > '%s'", exe, csv, res), 0);
     FILE *fp = fopen(res, "r");
@@ -344,8 +364,9 @@ static void replay(const char *params, bool float_build, const fmu_trace *in, fm
     assert_non_null(out->rows);
     out->n = 0;
     char a[3][64];
-    int mode = 0, sat = 0, st = 0;
-    while (fscanf(fp, "%63s %63s %63s %d %d %d", a[0], a[1], a[2], &mode, &sat, &st) == 6) {
+    int mode = 0, sat = 0, st = 0, set = 0;
+    while (fscanf(fp, "%63s %63s %63s %d %d %d %d", a[0], a[1], a[2], &mode, &sat, &st, &set) ==
+           7) {
         assert_true(out->n < in->n);
         fmu_row *r = &out->rows[out->n++];
         *r = in->rows[out->n - 1];
@@ -354,6 +375,7 @@ static void replay(const char *params, bool float_build, const fmu_trace *in, fm
         }
         r->mode = mode;
         r->sat = sat;
+        r->set = multi ? set : 0;
         assert_int_equal(st, 0);
     }
     fclose(fp);
@@ -432,7 +454,7 @@ static void replay_reproduces_simulate(void **state)
 {
     (void)state;
     fmu_trace rp;
-    replay(T.params, false, &T.ref, &rp);
+    replay(T.params, false, false, &T.ref, &rp);
     assert_same_requests(&rp, &T.ref, false, "replay (double) against simulate");
     trace_free(&rp);
 }
@@ -458,7 +480,7 @@ static void check_float(unsigned fmi)
     snprintf(opts, sizeof opts, "--fmi %u --real float", fmi);
     make_fmu(T.params, name, opts, fmu, sizeof fmu);
     fmu_trace want, got;
-    replay(T.params, true, &T.ref, &want);
+    replay(T.params, true, false, &T.ref, &want);
     run_fmusim(fmu, &T.ref, "", &got);
     char what[64];
     snprintf(what, sizeof what, "FMI %u float FMU against the float controller", fmi);
@@ -495,6 +517,51 @@ static void fmi3_float_is_the_float_controller(void **state)
 {
     (void)state;
     check_float(3u);
+}
+
+static void write_multi_row(FILE *fp, const fmu_trace *in, size_t k)
+{
+    const fmu_row *r = &in->rows[k];
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g\n", r->in[0], r->in[1], r->in[2], r->v_mps);
+}
+
+/* The multi-set FMU (two sets, the recognizer on the NEDC's speed) is the
+ * multi-set controller of controller/pm_multi.h on the same inputs, bit for
+ * bit, and its recognizer does switch. */
+static void multiset_fmu_is_the_multiset_controller(void **state)
+{
+    (void)state;
+    char ms[1024], cwd[2048], fmu[1024];
+    snprintf(ms, sizeof ms, "%s/multiset.ini", T.dir);
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    FILE *fp = fopen(ms, "w");
+    assert_non_null(fp);
+    /* class 1 near the urban part's features, class 2 near the EUDC's */
+    fprintf(fp, "[multiset]\nsource = test_fmu: the picked set in town, the non-optimal one "
+                "out of it\nn_classes = 2\nts_s = 0.01\nblock_s = 1\nwindow_s = 60\n"
+                "dwell_s = 60\nmargin = 0.5\nv_stop_mps = 0.5\ninitial_class = 1\n"
+                "[normalisation]\nmean = 10, 15, 0.3, 0.3\nscale = 0.1, 0.1, 2, 2\n"
+                "[class.1]\ncentroid = -0.5, -0.5, 0, 0.5\nparams = %s\n"
+                "[class.2]\ncentroid = 0.8, 1.5, 0, -0.6\nparams = %s/configs/nonoptimal.ini\n",
+            T.params, cwd);
+    assert_int_equal(fclose(fp), 0);
+    fmu_trace want, got;
+    replay(ms, false, true, &T.ref, &want);
+    make_fmu(ms, "multi", "--fmi 3", fmu, sizeof fmu);
+    got.rows = calloc(T.ref.n, sizeof *got.rows);
+    assert_non_null(got.rows);
+    got.n = 0;
+    run_chunks(fmu, &T.ref, "i_board_A,soc_bat,soc_sc,v_mps", write_multi_row,
+               FMUSIM_VARS " --output-variable active_set", "", read_ctrl_row, &got);
+    assert_same_requests(&got, &want, true, "multi-set FMU against the multi-set controller");
+    size_t in_set2 = 0;
+    for (size_t k = 0; k < want.n; ++k) {
+        in_set2 += want.rows[k].set == 2;
+    }
+    print_message("multi-set FMU: %zu of %zu samples with set 2\n", in_set2, want.n);
+    assert_true(in_set2 > 0 && in_set2 < want.n);
+    trace_free(&want);
+    trace_free(&got);
 }
 
 /* Copies the parameter file with [mode.SECTION] KEY set to 'value'. */
@@ -816,6 +883,7 @@ int main(void)
         cmocka_unit_test(fmi2_float_is_the_float_controller),
         cmocka_unit_test(fmi3_float_is_the_float_controller),
         cmocka_unit_test(start_value_acts_as_the_parameter_file),
+        cmocka_unit_test(multiset_fmu_is_the_multiset_controller),
         cmocka_unit_test(closed_loop_fmu_reproduces_simulate),
         cmocka_unit_test(another_step_size_is_refused),
         cmocka_unit_test(sources_build_strictly_and_against_the_standard),
