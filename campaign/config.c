@@ -380,6 +380,20 @@ static size_t pmopt_section_index(const char *section)
     return PMOPT_N_SECTIONS;
 }
 
+const cfg_key *pmopt_config_key(const char *section, const char *key)
+{
+    size_t s = pmopt_section_index(section);
+    if (s == PMOPT_N_SECTIONS) {
+        return NULL;
+    }
+    for (size_t k = 0; k < *pmopt_sections[s].n_keys; ++k) {
+        if (strcmp(pmopt_sections[s].keys[k].key, key) == 0) {
+            return &pmopt_sections[s].keys[k];
+        }
+    }
+    return NULL;
+}
+
 static void pmopt_dirname(const char *path, char *dir, size_t cap)
 {
     const char *slash = strrchr(path, '/');

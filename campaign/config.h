@@ -33,6 +33,7 @@
 
 #include <stdint.h>
 
+#include "cfg.h"
 #include "cycle.h"
 #include "design.h"
 #include "plant.h"
@@ -133,6 +134,13 @@ typedef struct pmopt_config {
     size_t n_sets;                       /* the --set overrides applied, as given */
     char sets[PMOPT_MAX_SETS][PMOPT_SET_LEN];
 } pmopt_config;
+
+/* The key table's entry of 'key' in [section] (cfg.h: type, range, unit,
+ * meaning), NULL when the section or the key is not there: the one source
+ * of the range of a command-line option that overrides a key (pmopt
+ * optimize --pop is [optimize] pop).  Sections with a dot in their name
+ * ([optimize.bounds], [mode.*]) are not in the table. */
+const cfg_key *pmopt_config_key(const char *section, const char *key);
 
 /* Built-in defaults (the reference values of every section). */
 void pmopt_config_defaults(pmopt_config *cfg);
