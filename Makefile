@@ -132,17 +132,16 @@ MPICC        ?= mpicc
 MPI_DEB_PKGS := openmpi-bin libopenmpi-dev
 MPI_STAMP    := build/.deps-mpi-ok
 PMOPT_MPI    := $(BUILD)/pmopt-mpi
-MPI_OBJS     := $(patsubst %.c,$(BUILD)/mpi/obj/%.o,$(wildcard mpi/*.c) cli/main_mpi.c cli/main.c)
+MPI_OBJS     := $(patsubst %.c,$(BUILD)/mpi/obj/%.o,$(wildcard mpi/*.c) cli/main_mpi.c)
 $(MPI_STAMP): Makefile
 	@command -v $(MPICC) >/dev/null 2>&1 || { echo "mpi: installing $(MPI_DEB_PKGS) (apt-get)"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB_PKGS) >/dev/null; } || exit 1
 	@mkdir -p $(@D) && touch $@
 $(BUILD)/mpi/obj/mpi/%.o: LAYER_INC = $(INC_mpi)
 $(BUILD)/mpi/obj/cli/%.o: LAYER_INC = $(INC_cli) -Impi
-$(BUILD)/mpi/obj/cli/main.o: MPI_DEFS = -DPMOPT_CLI_NO_MAIN
 $(BUILD)/mpi/obj/%.o: %.c Makefile | $(DEPS_STAMP) $(MPI_STAMP)
 	@mkdir -p $(@D)
-	$(MPICC) $(ALL_CFLAGS) $(MPI_DEFS) -c $< -o $@
+	$(MPICC) $(ALL_CFLAGS) -c $< -o $@
 $(PMOPT_MPI): $(MPI_OBJS) $(LIBPMOPT)
 	$(MPICC) $(CFLAGS) -fopenmp $(MPI_OBJS) $(LIBPMOPT) $(LDLIBS) $(LDEXTRA) -o $@
 .PHONY: mpi

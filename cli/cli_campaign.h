@@ -1,15 +1,40 @@
 /*
- * cli_campaign.h -- what 'pmopt optimize' and 'pmopt sweep' share on the
- * command line: the budget options, the progress display of a campaign on
- * stderr, and the key=value summary of one campaign on stdout.
+ * cli_campaign.h -- what the campaign commands ('pmopt optimize', 'pmopt
+ * sweep', and pmopt-mpi around them) share on the command line: the budget
+ * options (entries of their option tables), SIGINT/SIGTERM, the process-wide
+ * evaluator, the progress display of a campaign on stderr, and the key=value
+ * summary of one campaign on stdout.
  */
 #ifndef PMOPT_CLI_CAMPAIGN_H
 #define PMOPT_CLI_CAMPAIGN_H
 
 #include <signal.h>
 #include <stdbool.h>
+#include <stddef.h>
 
+#include "cli_options.h"
 #include "optimize.h"
+
+/* --pop, --generations, --seed, --threads as entries of the option table of
+ * the command whose arguments struct is 'args_t': each fills the request at
+ * member path 'rq' (optimize_request and sweep_request name them alike:
+ * pop/has_pop, ...).  Their ranges and meanings are the [optimize] keys'
+ * (config.h), their defaults those keys of CONFIG; --pop is even. */
+#define PMOPT_CLI_BUDGET_OPTIONS(args_t, rq)                                                   \
+    {.name = "--pop", .arg = "N", .type = PMOPT_OPT_SIZE,                                      \
+     .flags = PMOPT_OPT_EVEN | PMOPT_OPT_GIVEN, .offset = offsetof(args_t, rq.pop),            \
+     .given_offset = offsetof(args_t, rq.has_pop), .config_key = "optimize.pop",              \
+     .help = "population size"},                                                               \
+    {.name = "--generations", .arg = "G", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_GIVEN,    \
+     .offset = offsetof(args_t, rq.generations),                                               \
+     .given_offset = offsetof(args_t, rq.has_generations),                                     \
+     .config_key = "optimize.generations"},                                                    \
+    {.name = "--seed", .arg = "S", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_GIVEN,           \
+     .offset = offsetof(args_t, rq.seed), .given_offset = offsetof(args_t, rq.has_seed),       \
+     .config_key = "optimize.seed"},                                                           \
+    {.name = "--threads", .arg = "T", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_GIVEN,        \
+     .offset = offsetof(args_t, rq.threads), .given_offset = offsetof(args_t, rq.has_threads), \
+     .config_key = "optimize.threads"}
 
 /* How progress is shown: nothing when quiet, a bar on a terminal, one line
  * per generation otherwise; warnings are "pmopt CMD: ..." lines. */
@@ -25,7 +50,7 @@ typedef struct optimize_view {
  * installed by _install and the previous ones put back by _restore. */
 void pmopt_cli_signals_install(void);
 void pmopt_cli_signals_restore(void);
-/* The flag the handlers set (the one piece of process state of the CLI). */
+/* The flag the handlers set (process state of the CLI, the only one). */
 const volatile sig_atomic_t *pmopt_cli_stop_flag(void);
 
 /* The evaluator every campaign of this process hands its individuals to
@@ -33,15 +58,11 @@ const volatile sig_atomic_t *pmopt_cli_stop_flag(void);
  * 'evaluator' must outlive the commands. */
 void pmopt_cli_set_evaluator(const optimize_evaluator *evaluator);
 
-/* Hooks that print for 'view', stop on '*stop' and evaluate through the
- * evaluator set above. */
-void pmopt_cli_optimize_hooks(optimize_view *view, const volatile sig_atomic_t *stop,
-                              optimize_hooks *hooks);
-
-/* --pop, --generations, --seed, --threads (NULL: not given) into the
- * request's budget; returns 0, or 2 after a usage message for CMD. */
-int pmopt_cli_budget_options(const char *cmd, const char *pop_s, const char *gen_s,
-                             const char *seed_s, const char *threads_s, optimize_request *rq);
+/* The view of command 'cmd' (quiet or not; a bar when stderr is a
+ * terminal), and hooks that print for it, stop on the flag above and
+ * evaluate through the evaluator set above ('view' must outlive them). */
+void pmopt_cli_optimize_view(const char *cmd, bool quiet, optimize_view *view);
+void pmopt_cli_optimize_hooks(optimize_view *view, optimize_hooks *hooks);
 
 /* run=, status=, generation=, ... report= lines of one campaign. */
 void pmopt_cli_print_optimize_summary(const optimize_request *rq, const optimize_summary *sum);

@@ -107,58 +107,6 @@ int pmopt_cli_usage_error(const char *cmd, const char *fmt, ...)
     return PMOPT_EXIT_INPUT;
 }
 
-bool pmopt_cli_option(int argc, char **argv, int *i, const char *name, const char **value)
-{
-    const char *arg = argv[*i];
-    size_t n = strlen(name);
-    if (strncmp(arg, name, n) != 0) {
-        return false;
-    }
-    if (arg[n] == '=') {
-        *value = arg + n + 1;
-        return true;
-    }
-    if (arg[n] != '\0') {
-        return false;
-    }
-    if (*i + 1 < argc) {
-        *i += 1;
-        *value = argv[*i];
-    } else {
-        *value = NULL;
-    }
-    return true;
-}
-
-bool pmopt_cli_set_option(int argc, char **argv, int *i, const char *cmd, pmopt_cli_sets *sets,
-                          bool *bad)
-{
-    const char *value = NULL;
-    if (!pmopt_cli_option(argc, argv, i, "--set", &value)) {
-        return false;
-    }
-    if (value == NULL) {
-        pmopt_cli_usage_error(cmd, "--set needs SECTION.KEY=VALUE");
-        *bad = true;
-    } else if (sets->n >= PMOPT_CLI_MAX_SETS) {
-        pmopt_cli_usage_error(cmd, "more than %d --set options", PMOPT_CLI_MAX_SETS);
-        *bad = true;
-    } else {
-        sets->v[sets->n++] = value;
-    }
-    return true;
-}
-
-bool pmopt_cli_wants_help(int argc, char **argv)
-{
-    for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            return true;
-        }
-    }
-    return false;
-}
-
 pmo_status pmopt_cli_parse_double(const char *option, const char *text, double lo, double hi,
                                   double *out, pmo_err *err)
 {

@@ -1,8 +1,8 @@
 /*
- * cli_util.h -- small helpers shared by the pmopt subcommands: option
- * values, number parsing with one-line errors, and the "print one line on
- * stderr, return exit status 2" convention for bad input.  Only cli/ uses
- * these (they print).
+ * cli_util.h -- small helpers shared by the pmopt subcommands: number
+ * parsing with one-line errors (the option parser's, cli_options.h), and
+ * the "print one line on stderr, return exit status 2" convention for bad
+ * input.  Only cli/ uses these (they print).
  */
 #ifndef PMOPT_CLI_UTIL_H
 #define PMOPT_CLI_UTIL_H
@@ -12,6 +12,11 @@
 #include <stdio.h>
 
 #include "pmo_status.h"
+
+/* A macro's value as a string literal, for help texts in static tables
+ * ("at most " PMOPT_CLI_STR(SWEEP_MAX_LIST)). */
+#define PMOPT_CLI_STR(x) PMOPT_CLI_STR_(x)
+#define PMOPT_CLI_STR_(x) #x
 
 /* Prints PREFIX (may be NULL) and 'msg' as one line on 'fp': control
  * characters escaped (\n, \t, \xHH), a leading "PATH:LINE:" whose PATH is
@@ -40,28 +45,6 @@ int pmopt_cli_fail(const char *cmd, pmo_status st, const pmo_err *err);
 __attribute__((format(printf, 2, 3)))
 #endif
 int pmopt_cli_usage_error(const char *cmd, const char *fmt, ...);
-
-/* Matches option 'name' at argv[*i], as "--name VALUE" or "--name=VALUE".
- * Returns true when it matched; then '*value' is the value (NULL when the
- * value is missing) and '*i' points at the last argument consumed. */
-bool pmopt_cli_option(int argc, char **argv, int *i, const char *name, const char **value);
-
-/* The --set SECTION.KEY=VALUE overrides of a command line, in order (argv
- * pointers; the config loader checks them). */
-#define PMOPT_CLI_MAX_SETS 32
-typedef struct pmopt_cli_sets {
-    const char *v[PMOPT_CLI_MAX_SETS];
-    size_t n;
-} pmopt_cli_sets;
-
-/* Matches "--set VALUE" / "--set=VALUE" at argv[*i] and appends VALUE.
- * Returns false when argv[*i] is not --set; when it is but has no value or
- * there are too many, prints the usage error of 'cmd' and sets '*bad'. */
-bool pmopt_cli_set_option(int argc, char **argv, int *i, const char *cmd, pmopt_cli_sets *sets,
-                          bool *bad);
-
-/* true when argv has "--help" or "-h". */
-bool pmopt_cli_wants_help(int argc, char **argv);
 
 /* Parses a finite double in [lo, hi] from all of 'text'.  On failure fills
  * 'err' with "OPTION: 'TEXT' is not a number (expected LO .. HI)" or

@@ -13,90 +13,46 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_common.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "demand.h"
 #include "units.h"
 
-static void demand_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt demand CONFIG [--cycle FILE.csv] [--window T0:T1]\n"
-            "                    [--set SECTION.KEY=VALUE]...\n\n"
-            "Bus load of the drive cycle in CONFIG (or FILE.csv, used as is), sampled at\n"
-            "[sim] ts_s.  Prints key=value lines:\n"
-            "  config, cycle, ts_s, config_hash   provenance\n"
-            "  set                                each --set override of CONFIG (repeatable,\n"
-            "                                     checked as the file is)\n"
-            "  duration_s                         cycle duration\n"
-            "  energy_net_kJ                      net energy at the DC bus (traction/eta - braking*eta)\n"
-            "  power_mean_kW                      energy_net / duration\n"
-            "  window_t0_s, window_t1_s           window (default 820:1144, or the whole cycle\n"
-            "                                     when it is shorter than 1144 s)\n"
-            "  energy_window_kJ                   net bus energy inside the window\n"
-            "  power_peak_kW                      largest bus power\n"
-            "  energy_regen_kJ                    energy returned to the bus while braking\n"
-            "  power_fc_avg_kW                    eq 5: power_mean / (0.98 * 0.92)\n\n"
-            "Exit status: 0 ok, 2 bad input (one line FILE:LINE: ... on stderr).\n");
-}
+typedef struct demand_args {
+    demand_request rq;
+    double window_s[2]; /* --window T0:T1 */
+    pmopt_cli_list sets;
+} demand_args;
 
-int pmopt_cmd_demand(int argc, char **argv)
+static const pmopt_cli_option demand_table[] = {
+    PMOPT_CLI_CONFIG_ARG(demand_args, rq.config_path),
+    PMOPT_CLI_CYCLE_OPTION(demand_args, rq.cycle_path),
+    {.name = "--window", .arg = "T0:T1", .type = PMOPT_OPT_RANGE, .flags = PMOPT_OPT_GIVEN,
+     .offset = offsetof(demand_args, window_s),
+     .given_offset = offsetof(demand_args, rq.has_window), .lo = 0.0, .hi = 1e9,
+     .default_text = "820:1144, or the whole cycle when it is shorter than 1144 s",
+     .help = "the window of energy_window_kJ [s] (paper eq 11)"},
+    PMOPT_CLI_SET_OPTION(demand_args, sets),
+};
+
+static int demand_run(void *p)
 {
-    if (pmopt_cli_wants_help(argc, argv)) {
-        demand_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *config_path = NULL;
-    const char *cycle_path = NULL;
-    const char *window_text = NULL;
-    pmopt_cli_sets sets = {{NULL}, 0};
-    for (int i = 1; i < argc; ++i) {
-        const char *value = NULL;
-        bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, "demand", &sets, &bad)) {
-            if (bad) {
-                return PMOPT_EXIT_INPUT;
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--cycle", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("demand", "--cycle needs a FILE.csv");
-            }
-            cycle_path = value;
-        } else if (pmopt_cli_option(argc, argv, &i, "--window", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("demand", "--window needs T0:T1");
-            }
-            window_text = value;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error("demand", "unknown option '%s'", argv[i]);
-        } else if (config_path == NULL) {
-            config_path = argv[i];
-        } else {
-            return pmopt_cli_usage_error("demand", "unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (config_path == NULL) {
-        return pmopt_cli_usage_error("demand", "missing CONFIG");
-    }
+    demand_args *a = p;
+    demand_request rq = a->rq;
+    rq.sets = a->sets.v;
+    rq.n_sets = a->sets.n;
+    rq.window_t0_s = a->window_s[0];
+    rq.window_t1_s = a->window_s[1];
     pmo_err err;
     pmo_err_clear(&err);
-    demand_request rq = {.config_path = config_path,
-                         .sets = sets.v,
-                         .n_sets = sets.n,
-                         .cycle_path = cycle_path,
-                         .has_window = window_text != NULL};
-    if (window_text != NULL && pmopt_cli_parse_range("--window", window_text, 0.0, 1e9,
-                                                     &rq.window_t0_s, &rq.window_t1_s,
-                                                     &err) != PMO_OK) {
-        return pmopt_cli_usage_error("demand", "%s", err.msg);
-    }
     demand_report *r = malloc(sizeof *r);
     if (r == NULL) {
         fprintf(stderr, "pmopt demand: out of memory\n");
         return PMOPT_EXIT_FAIL;
     }
     pmo_status st = campaign_demand(&rq, r, &err);
-    if (st == PMO_ERR_ARG && window_text != NULL) {
+    if (st == PMO_ERR_ARG && rq.has_window) {
         free(r);
         return pmopt_cli_usage_error("demand", "%s", err.msg);
     }
@@ -127,3 +83,25 @@ int pmopt_cmd_demand(int argc, char **argv)
     }
     return PMOPT_EXIT_OK;
 }
+
+const pmopt_cli_command pmopt_cmd_demand = {
+    .name = "demand",
+    .summary = "bus load of a drive cycle: energy, mean and peak power",
+    PMOPT_CLI_TABLE(demand_table),
+    .description = "The bus load of the drive cycle in CONFIG (or FILE.csv, used as is), sampled "
+                   "at [sim] ts_s, from the backward vehicle model.",
+    .output = "Prints key=value lines:\n\n"
+              "  config, cycle, ts_s, config_hash  provenance\n"
+              "  set                  each --set override of CONFIG\n"
+              "  duration_s           cycle duration\n"
+              "  energy_net_kJ        net energy at the DC bus (traction/eta - braking*eta)\n"
+              "  power_mean_kW        energy_net / duration\n"
+              "  window_t0_s, window_t1_s  the window\n"
+              "  energy_window_kJ     net bus energy inside the window\n"
+              "  power_peak_kW        largest bus power\n"
+              "  energy_regen_kJ      energy returned to the bus while braking\n"
+              "  power_fc_avg_kW      eq 5: power_mean / (0.98 * 0.92)",
+    .exit_status = "0 ok, 1 the output could not be written, 2 bad input (one line on stderr).",
+    .args_size = sizeof(demand_args),
+    .run = demand_run,
+};

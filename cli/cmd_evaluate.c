@@ -2,45 +2,21 @@
  * cmd_evaluate.c -- 'pmopt evaluate CONFIG --params FILE [--params FILE]...
  * --cycles CYCLE.csv... --out DIR [options]': each controller (a parameter
  * file or a multi-set file) and the DP optimum per drive cycle, charge-
- * corrected (campaign/evaluate.h).  Parses argv, prints key=value lines,
- * maps the status to the exit code.
+ * corrected (campaign/evaluate.h): the option table, the key=value lines,
+ * the status as the exit code.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_common.h"
 #include "cli_util.h"
 #include "cmds.h"
+#include "dp.h"
 #include "evaluate.h"
 
 #define EVALUATE_CMD "evaluate"
-
-static void evaluate_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt evaluate CONFIG --params FILE [--params FILE]... --cycles CYCLE.csv...\n"
-            "                      --out DIR [--no-dp] [--dp-grid-bat N] [--dp-grid-sc M]\n"
-            "                      [--dp-stage-s S] [--threads T] [--set SECTION.KEY=VALUE]...\n\n"
-            "Runs every controller on every cycle from CONFIG's [sim] initial SoCs on the fast\n"
-            "plant: a --params FILE is a controller parameter file (e.g. the set tuned on the\n"
-            "NEDC) or a multi-set file ('pmopt patterns', its sets tuned per class).  Per cycle\n"
-            "and controller: fuel, the stored-energy change, the fuel charge-corrected to zero\n"
-            "change with the controller's own charge balance on that cycle (SAE J1711 style),\n"
-            "constraint violations, set switches; and the DP optimum of the same plant (fuel\n"
-            "objective; default grid 161 x 193, 3 s stages; coarser grids for long cycles with\n"
-            "--dp-grid-bat/--dp-grid-sc) solved twice: charge-sustaining, and ending at each\n"
-            "run's own stored-energy change.  gap = the run's fuel / the DP's at its change - 1\n"
-            "(like with like); gap_sustain = the corrected fuel / the sustaining DP's - 1.\n"
-            "A cycle is 'train' when it is a training cycle of a given multi-set file.\n\n"
-            "Writes DIR/evaluate.csv, summary.md (the table), gap.csv and gap.png/.svg.\n"
-            "Prints key=value lines: per cycle 'cycle=NAME role=... dp_fuel_kJ=...\n"
-            "LABEL_fuel_kJ=... LABEL_gap_pct=... LABEL_gap_sustain_pct=...', then per role and\n"
-            "controller the mean gap, the comparison with the first controller (on the gap and\n"
-            "on the corrected fuel), violations and switches; failures, wall_s, out.\n"
-            "Exit status: 0 ok, 1 a controller run failed or a file could not be written,\n"
-            "2 bad input (nothing written).\n");
-}
 
 static void evaluate_print(const evaluate_result *r, const char *out_dir)
 {
@@ -102,134 +78,106 @@ static void evaluate_print(const evaluate_result *r, const char *out_dir)
     }
 }
 
-int pmopt_cmd_evaluate(int argc, char **argv)
-{
-    if (pmopt_cli_wants_help(argc, argv)) {
-        evaluate_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
+typedef struct evaluate_args {
     evaluate_request rq;
-    evaluate_request_defaults(&rq);
-    const char **params = calloc((size_t)argc, sizeof *params);
-    const char **cycles = calloc((size_t)argc, sizeof *cycles);
-    pmopt_cli_sets sets;
-    memset(&sets, 0, sizeof sets);
-    if (params == NULL || cycles == NULL) {
-        free(params);
-        free(cycles);
+    pmopt_cli_list params, cycles, sets;
+} evaluate_args;
+
+static void evaluate_init(void *p)
+{
+    evaluate_args *a = p;
+    evaluate_request_defaults(&a->rq);
+    dp_options dp;
+    dp_options_default(&dp);
+    a->rq.dp_grid_bat = dp.n_soc_bat;
+    a->rq.dp_grid_sc = dp.n_soc_sc;
+    a->rq.dp_stage_s = dp.stage_s;
+}
+
+static const pmopt_cli_option evaluate_table[] = {
+    PMOPT_CLI_CONFIG_ARG(evaluate_args, rq.config_path),
+    {.name = "--params", .arg = "FILE", .type = PMOPT_OPT_PATH,
+     .flags = PMOPT_OPT_REQUIRED | PMOPT_OPT_REPEAT, .offset = offsetof(evaluate_args, params),
+     .max = EVAL_MAX_CONTROLLERS,
+     .help = "a controller: a parameter file (e.g. the set tuned on the NEDC) or a multi-set "
+             "file ('pmopt patterns', its sets tuned per class)"},
+    {.name = "--cycles", .arg = "CYCLE.csv", .type = PMOPT_OPT_LIST,
+     .flags = PMOPT_OPT_REQUIRED, .offset = offsetof(evaluate_args, cycles),
+     .max = EVAL_MAX_CYCLES,
+     .help = "the drive cycles: the words that follow, up to the next option"},
+    {.name = "--out", .arg = "DIR", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(evaluate_args, rq.out_dir), .help = "the output directory"},
+    {.name = "--no-dp", .type = PMOPT_OPT_FLAG_OFF, .offset = offsetof(evaluate_args, rq.dp),
+     .help = "no DP optimum (and no gaps)"},
+    {.name = "--dp-grid-bat", .arg = "N", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(evaluate_args, rq.dp_grid_bat), .min = DP_GRID_MIN, .max = DP_GRID_MAX,
+     .help = "the DP's battery grid points (coarser for long cycles)"},
+    {.name = "--dp-grid-sc", .arg = "M", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(evaluate_args, rq.dp_grid_sc), .min = DP_GRID_MIN, .max = DP_GRID_MAX,
+     .help = "the DP's supercap grid points"},
+    {.name = "--dp-stage-s", .arg = "S", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(evaluate_args, rq.dp_stage_s), .lo = 1e-3, .hi = 1e4,
+     .help = "the DP's stage length [s]"},
+    {.name = "--threads", .arg = "T", .type = PMOPT_OPT_SIZE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(evaluate_args, rq.threads), .max = DP_THREADS_MAX,
+     .help = "the DP's threads, 0 = all"},
+    PMOPT_CLI_SET_OPTION(evaluate_args, sets),
+};
+
+static int evaluate_run(void *p)
+{
+    evaluate_args *a = p;
+    evaluate_request *rq = &a->rq;
+    rq->params = a->params.v;
+    rq->n_params = a->params.n;
+    rq->cycles = a->cycles.v;
+    rq->n_cycles = a->cycles.n;
+    rq->sets = a->sets.v;
+    rq->n_sets = a->sets.n;
+    evaluate_result *res = calloc(1, sizeof *res);
+    if (res == NULL) {
         fprintf(stderr, "pmopt evaluate: out of memory\n");
         return PMOPT_EXIT_FAIL;
     }
     pmo_err err;
     pmo_err_clear(&err);
-    int rc = PMOPT_EXIT_OK;
-    bool in_cycles = false, cycles_given = false;
-    for (int i = 1; i < argc && rc == PMOPT_EXIT_OK; ++i) {
-        const char *v = NULL;
-        bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, EVALUATE_CMD, &sets, &bad)) {
-            rc = bad ? PMOPT_EXIT_INPUT : rc;
-            in_cycles = false;
-        } else if (strcmp(argv[i], "--cycles") == 0) {
-            in_cycles = true;
-            cycles_given = true;
-        } else if (pmopt_cli_option(argc, argv, &i, "--params", &v)) {
-            in_cycles = false;
-            if (v == NULL || v[0] == '\0') {
-                rc = pmopt_cli_usage_error(EVALUATE_CMD, "--params needs a FILE");
-            } else if (rq.n_params >= EVAL_MAX_CONTROLLERS) {
-                rc = pmopt_cli_usage_error(EVALUATE_CMD, "more than %d --params (expected at "
-                                                         "most %d controllers)",
-                                           EVAL_MAX_CONTROLLERS, EVAL_MAX_CONTROLLERS);
-            } else {
-                params[rq.n_params++] = v;
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
-            in_cycles = false;
-            if (v == NULL || v[0] == '\0') {
-                rc = pmopt_cli_usage_error(EVALUATE_CMD, "--out needs a DIR");
-            }
-            rq.out_dir = v;
-        } else if (strcmp(argv[i], "--no-dp") == 0) {
-            in_cycles = false;
-            rq.dp = false;
-        } else if (pmopt_cli_option(argc, argv, &i, "--dp-grid-bat", &v)) {
-            in_cycles = false;
-            if (pmopt_cli_parse_size("--dp-grid-bat", v != NULL ? v : "", 3, 2001,
-                                     &rq.dp_grid_bat, &err) != PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--dp-grid-sc", &v)) {
-            in_cycles = false;
-            if (pmopt_cli_parse_size("--dp-grid-sc", v != NULL ? v : "", 3, 2001, &rq.dp_grid_sc,
-                                     &err) != PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--dp-stage-s", &v)) {
-            in_cycles = false;
-            if (pmopt_cli_parse_double("--dp-stage-s", v != NULL ? v : "", 1e-3, 1e4,
-                                       &rq.dp_stage_s, &err) != PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--threads", &v)) {
-            in_cycles = false;
-            if (pmopt_cli_parse_size("--threads", v != NULL ? v : "", 0, 256, &rq.threads,
-                                     &err) != PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            rc = pmopt_cli_usage_error(EVALUATE_CMD, "unknown option '%s'", argv[i]);
-        } else if (in_cycles) {
-            cycles[rq.n_cycles++] = argv[i];
-        } else if (rq.config_path == NULL) {
-            rq.config_path = argv[i];
-        } else {
-            rc = pmopt_cli_usage_error(EVALUATE_CMD, "unexpected argument '%s' (cycles follow "
-                                                     "--cycles)",
-                                       argv[i]);
-        }
+    int rc;
+    pmo_status st = campaign_evaluate(rq, res, &err);
+    if (st == PMO_OK) {
+        evaluate_print(res, rq->out_dir);
+        rc = res->failures > 0 ? PMOPT_EXIT_FAIL : PMOPT_EXIT_OK;
+    } else if (st == PMO_ERR_ARG) {
+        fprintf(stderr, "pmopt evaluate: %s\n", err.msg);
+        rc = PMOPT_EXIT_INPUT;
+    } else {
+        rc = pmopt_cli_fail(EVALUATE_CMD, st, &err);
     }
-    if (rc == PMOPT_EXIT_OK && rq.config_path == NULL) {
-        rc = pmopt_cli_usage_error(EVALUATE_CMD, "missing CONFIG");
-    }
-    if (rc == PMOPT_EXIT_OK && rq.n_params == 0) {
-        rc = pmopt_cli_usage_error(EVALUATE_CMD, "no controller given (expected --params FILE)");
-    }
-    if (rc == PMOPT_EXIT_OK && rq.n_cycles == 0) {
-        rc = pmopt_cli_usage_error(EVALUATE_CMD, "%s", cycles_given
-                                                           ? "--cycles lists no cycle (expected "
-                                                             "one or more CYCLE.csv)"
-                                                           : "no cycle given (expected --cycles "
-                                                             "CYCLE.csv...)");
-    }
-    if (rc == PMOPT_EXIT_OK && rq.out_dir == NULL) {
-        rc = pmopt_cli_usage_error(EVALUATE_CMD, "--out DIR is required");
-    }
-    if (rc == PMOPT_EXIT_OK) {
-        rq.params = params;
-        rq.cycles = cycles;
-        rq.sets = sets.v;
-        rq.n_sets = sets.n;
-        evaluate_result *res = calloc(1, sizeof *res);
-        if (res == NULL) {
-            fprintf(stderr, "pmopt evaluate: out of memory\n");
-            rc = PMOPT_EXIT_FAIL;
-        } else {
-            pmo_status st = campaign_evaluate(&rq, res, &err);
-            if (st == PMO_OK) {
-                evaluate_print(res, rq.out_dir);
-                rc = res->failures > 0 ? PMOPT_EXIT_FAIL : PMOPT_EXIT_OK;
-            } else if (st == PMO_ERR_ARG) {
-                fprintf(stderr, "pmopt evaluate: %s\n", err.msg);
-                rc = PMOPT_EXIT_INPUT;
-            } else {
-                rc = pmopt_cli_fail(EVALUATE_CMD, st, &err);
-            }
-            evaluate_result_free(res);
-            free(res);
-        }
-    }
-    free(params);
-    free(cycles);
+    evaluate_result_free(res);
+    free(res);
     return rc;
 }
+
+const pmopt_cli_command pmopt_cmd_evaluate = {
+    .name = EVALUATE_CMD,
+    .summary = "controllers and the DP optimum per drive cycle, charge-corrected",
+    PMOPT_CLI_TABLE(evaluate_table),
+    .description =
+        "Runs every controller on every cycle from CONFIG's [sim] initial SoCs on the fast "
+        "plant. Per cycle and controller: fuel, the stored-energy change, the fuel "
+        "charge-corrected to zero change with the controller's own charge balance on that cycle "
+        "(SAE J1711 style), constraint violations, set switches; and the DP optimum of the same "
+        "plant (fuel objective) solved twice: charge-sustaining, and ending at each run's own "
+        "stored-energy change. gap = the run's fuel / the DP's at its change - 1 (like with "
+        "like); gap_sustain = the corrected fuel / the sustaining DP's - 1. A cycle is 'train' "
+        "when it is a training cycle of a given multi-set file.",
+    .output = "Writes DIR/evaluate.csv, summary.md (the table), gap.csv and gap.png/.svg. "
+              "Prints key=value lines: per cycle 'cycle=NAME role=... dp_fuel_kJ=... "
+              "LABEL_fuel_kJ=... LABEL_gap_pct=... LABEL_gap_sustain_pct=...', then per role and "
+              "controller the mean gap, the comparison with the first controller (on the gap and "
+              "on the corrected fuel), violations and switches; failures, wall_s, out.",
+    .exit_status = "0 ok, 1 a controller run failed or a file could not be written, 2 bad input "
+                   "(nothing written).",
+    .args_size = sizeof(evaluate_args),
+    .init = evaluate_init,
+    .run = evaluate_run,
+};

@@ -3,45 +3,20 @@
  * drive-pattern classes of the training cycles (campaign/patterns.h):
  * windows, online-computable features, seeded k-means, centroids, per-class
  * training segments and the multi-set file.  Parses argv, prints the
- * summary as key=value lines, maps the status to the exit code.
+ * summary as key=value lines, maps the status to the exit code (the
+ * option table below).
  */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_options.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "patterns.h"
 
 #define PATTERNS_CMD "patterns"
-
-static void patterns_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt patterns CYCLE.csv... --out DIR [--k K] [--seed S] [--window-s W]\n"
-            "                      [--block-s B] [--ts-s T] [--v-stop-mps V] [--dwell-s D]\n"
-            "                      [--margin M]\n\n"
-            "Drive-pattern classes from training cycles: each cycle is cut into windows of\n"
-            "W s (default %g), the controller's own recognizer (controller/pm_multi.h)\n"
-            "computes four features per window (mean speed, highest %g s block mean,\n"
-            "mean positive acceleration, standstill share below V m/s, default %g), the\n"
-            "normalised features are clustered by k-means++ (seed S, default 1; K given, or\n"
-            "2 .. %d by the highest silhouette), classes numbered by mean speed.\n"
-            "--ts-s        the controller's sample time (default %g s)\n"
-            "--dwell-s, --margin  the switching rule written into multiset.ini (least time\n"
-            "              between two switches, default %g s; hysteresis in normalised\n"
-            "              squared distance, default %g)\n\n"
-            "Writes DIR/windows.csv, centroids.csv, class_K.csv (the class's training\n"
-            "segments, a cycle for 'pmopt optimize --cycle'), segments.csv, multiset.ini\n"
-            "(the recognizer; [class.K] params = class_K/picked.ini) and features.png/.svg.\n"
-            "Prints key=value lines: cycles, windows, k, silhouette_K, sse, class_K_windows,\n"
-            "class_K_seconds, class_K_segment_s, class_K_<feature> (the raw centroid),\n"
-            "initial_class, out.\n"
-            "Exit status: 0 ok, 1 a file could not be written, 2 bad input (nothing written).\n",
-            PATTERNS_WINDOW_S, PATTERNS_BLOCK_S, PATTERNS_V_STOP_MPS, PATTERNS_K_AUTO_MAX,
-            PATTERNS_TS_S, PATTERNS_DWELL_S, PATTERNS_MARGIN);
-}
 
 static void patterns_print(const patterns_request *rq, const patterns_result *r)
 {
@@ -66,88 +41,69 @@ static void patterns_print(const patterns_request *rq, const patterns_result *r)
     }
 }
 
-int pmopt_cmd_patterns(int argc, char **argv)
-{
-    if (pmopt_cli_wants_help(argc, argv)) {
-        patterns_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
+typedef struct patterns_args {
     patterns_request rq;
-    patterns_request_defaults(&rq);
-    rq.generator = "pmopt " PMOPT_VERSION;
-    const char **cycles = calloc((size_t)argc, sizeof *cycles);
-    if (cycles == NULL) {
+    pmopt_cli_list cycles;
+} patterns_args;
+
+static void patterns_init(void *p)
+{
+    patterns_args *a = p;
+    patterns_request_defaults(&a->rq);
+    a->rq.generator = "pmopt " PMOPT_VERSION;
+}
+
+static const pmopt_cli_option patterns_table[] = {
+    {.name = "CYCLE.csv", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED | PMOPT_OPT_REPEAT,
+     .offset = offsetof(patterns_args, cycles), .max = PATTERNS_MAX_CYCLES,
+     .help = "a training cycle"},
+    {.name = "--out", .arg = "DIR", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(patterns_args, rq.out_dir), .help = "the output directory"},
+    {.name = "--k", .arg = "K", .type = PMOPT_OPT_SIZE, .offset = offsetof(patterns_args, rq.k),
+     .min = 1, .max = 1000,
+     .default_text = "the highest silhouette of 2 .. " PMOPT_CLI_STR(PATTERNS_K_AUTO_MAX),
+     .help = "the number of classes"},
+    {.name = "--seed", .arg = "S", .type = PMOPT_OPT_INT, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.seed), .max = SIZE_MAX,
+     .help = "the seed of k-means++"},
+    {.name = "--window-s", .arg = "W", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.window_s), .lo = 1e-3, .hi = 1e6,
+     .help = "the window length [s]"},
+    {.name = "--block-s", .arg = "B", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.block_s), .lo = 1e-3, .hi = 1e4,
+     .help = "the block of the peak-speed feature (the highest B s block mean) [s]"},
+    {.name = "--ts-s", .arg = "T", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.ts_s), .lo = 1e-6, .hi = 10.0,
+     .help = "the controller's sample time [s]"},
+    {.name = "--v-stop-mps", .arg = "V", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.v_stop_mps), .lo = 0.0, .hi = 100.0,
+     .help = "the standstill speed of the standstill-share feature [m/s]"},
+    {.name = "--dwell-s", .arg = "D", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.dwell_s), .lo = 0.0, .hi = 1e6,
+     .help = "the switching rule written into multiset.ini: the least time between two "
+             "switches [s]"},
+    {.name = "--margin", .arg = "M", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(patterns_args, rq.margin), .lo = 0.0, .hi = 1e6,
+     .help = "the switching rule's hysteresis, in normalised squared distance"},
+};
+
+static int patterns_run(void *p)
+{
+    patterns_args *a = p;
+    patterns_request *rq = &a->rq;
+    rq->cycles = a->cycles.v;
+    rq->n_cycles = a->cycles.n;
+    patterns_result *res = calloc(1, sizeof *res);
+    if (res == NULL) {
         fprintf(stderr, "pmopt patterns: out of memory\n");
         return PMOPT_EXIT_FAIL;
     }
     pmo_err err;
     pmo_err_clear(&err);
     int rc = PMOPT_EXIT_OK;
-    static const struct {
-        const char *name;
-        double lo, hi;
-    } reals[] = {{"--window-s", 1e-3, 1e6}, {"--block-s", 1e-3, 1e4}, {"--ts-s", 1e-6, 10.0},
-                 {"--v-stop-mps", 0.0, 100.0}, {"--dwell-s", 0.0, 1e6}, {"--margin", 0.0, 1e6}};
-    double *dst[] = {&rq.window_s, &rq.block_s, &rq.ts_s, &rq.v_stop_mps, &rq.dwell_s,
-                     &rq.margin};
-    for (int i = 1; i < argc && rc == PMOPT_EXIT_OK; ++i) {
-        const char *v = NULL;
-        bool done = false;
-        for (size_t r = 0; r < sizeof reals / sizeof reals[0] && !done; ++r) {
-            if (pmopt_cli_option(argc, argv, &i, reals[r].name, &v)) {
-                done = true;
-                if (pmopt_cli_parse_double(reals[r].name, v != NULL ? v : "", reals[r].lo,
-                                           reals[r].hi, dst[r], &err) != PMO_OK) {
-                    rc = pmopt_cli_input_error(&err);
-                }
-            }
-        }
-        if (done) {
-            continue;
-        }
-        if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
-            if (v == NULL || v[0] == '\0') {
-                rc = pmopt_cli_usage_error(PATTERNS_CMD, "--out needs a DIR");
-            }
-            rq.out_dir = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--k", &v)) {
-            if (pmopt_cli_parse_size("--k", v != NULL ? v : "", 1, 1000, &rq.k, &err) != PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--seed", &v)) {
-            size_t s = 0;
-            if (pmopt_cli_parse_size("--seed", v != NULL ? v : "", 0, SIZE_MAX, &s, &err) !=
-                PMO_OK) {
-                rc = pmopt_cli_input_error(&err);
-            }
-            rq.seed = (uint64_t)s;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            rc = pmopt_cli_usage_error(PATTERNS_CMD, "unknown option '%s'", argv[i]);
-        } else {
-            cycles[rq.n_cycles++] = argv[i];
-        }
-    }
-    if (rc == PMOPT_EXIT_OK && rq.out_dir == NULL) {
-        rc = pmopt_cli_usage_error(PATTERNS_CMD, "--out DIR is required");
-    }
-    if (rc == PMOPT_EXIT_OK && rq.n_cycles == 0) {
-        rc = pmopt_cli_usage_error(PATTERNS_CMD, "no training cycle given (expected one or more "
-                                                 "CYCLE.csv)");
-    }
-    if (rc != PMOPT_EXIT_OK) {
-        free(cycles);
-        return rc;
-    }
-    rq.cycles = cycles;
-    patterns_result *res = calloc(1, sizeof *res);
-    if (res == NULL) {
-        free(cycles);
-        fprintf(stderr, "pmopt patterns: out of memory\n");
-        return PMOPT_EXIT_FAIL;
-    }
-    pmo_status st = campaign_patterns(&rq, res, &err);
+    pmo_status st = campaign_patterns(rq, res, &err);
     if (st == PMO_OK) {
-        patterns_print(&rq, res);
+        patterns_print(rq, res);
     } else if (st == PMO_ERR_ARG) {
         fprintf(stderr, "pmopt patterns: %s\n", err.msg);
         rc = PMOPT_EXIT_INPUT;
@@ -156,6 +112,26 @@ int pmopt_cmd_patterns(int argc, char **argv)
     }
     patterns_result_free(res);
     free(res);
-    free(cycles);
     return rc;
 }
+
+const pmopt_cli_command pmopt_cmd_patterns = {
+    .name = PATTERNS_CMD,
+    .summary = "drive-pattern classes of training cycles: windows, features, k-means",
+    PMOPT_CLI_TABLE(patterns_table),
+    .description =
+        "Drive-pattern classes from training cycles: each cycle is cut into windows of W s, the "
+        "controller's own recognizer (controller/pm_multi.h) computes four features per window "
+        "(mean speed, highest B s block mean, mean positive acceleration, standstill share below "
+        "V m/s), the normalised features are clustered by k-means++ (seed S; K given, or chosen "
+        "by the highest silhouette), the classes numbered by mean speed.",
+    .output = "Writes DIR/windows.csv, centroids.csv, class_K.csv (the class's training segments, "
+              "a cycle for 'pmopt optimize --cycle'), segments.csv, multiset.ini (the recognizer; "
+              "[class.K] params = class_K/picked.ini) and features.png/.svg. Prints key=value "
+              "lines: cycles, windows, k, silhouette_K, sse, class_K_windows, class_K_seconds, "
+              "class_K_segment_s, class_K_<feature> (the raw centroid), initial_class, out.",
+    .exit_status = "0 ok, 1 a file could not be written, 2 bad input (nothing written).",
+    .args_size = sizeof(patterns_args),
+    .init = patterns_init,
+    .run = patterns_run,
+};

@@ -13,53 +13,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_options.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "params_io.h"
 #include "pick.h"
 
 #define PICK_CMD "pick"
-
-static void pick_usage(FILE *out)
-{
-    fprintf(out, "usage: pmopt pick RUN --by RULE [--out PARAMS.ini]\n\n"
-                 "Chooses one row of RUN/front.csv (the feasible non-dominated rows of 'pmopt\n"
-                 "optimize') and writes its controller parameters, with the fixed settings of\n"
-                 "RUN/manifest.ini and a provenance line, as PARAMS.ini (default RUN/picked.ini)\n"
-                 "for 'pmopt simulate --params' and 'pmopt codegen'.  Never re-optimises.\n\n"
-                 "Objectives: f1_<what> (fuel energy, hydrogen or fuel-cell energy), f2_<what>\n"
-                 "(SoC penalty, or the sustaining formulation's degradation, wear or current)\n"
-                 "and an optional f3_<what>, each normalised over the front to\n"
-                 "fn = (f - min) / (max - min) in [0, 1] (0 for a constant objective).\n\n"
-                 "RULE:\n"
-                 "  knee               the row farthest below the line (plane) through the\n"
-                 "                     extreme points (the minimum of each objective) in\n"
-                 "                     normalised space; with fewer than 3 rows, a degenerate\n"
-                 "                     or a straight/concave front: the row nearest (0,0)\n"
-                 "  weights=W1,W2[,W3] minimum of sum w_i fn_i, weights >= 0 (not all 0),\n"
-                 "                     divided by their sum; one weight per objective\n"
-                 "  epsilon=F2MAX      minimum f1 among the rows with f2 <= F2MAX\n"
-                 "  index=K            the row whose 'row' column is K\n"
-                 "  sustaining[=TOL]   minimum f1 among the charge-sustaining rows,\n"
-                 "                     abs(de_store_kJ) <= TOL kJ (default: the run's\n"
-                 "                     sustain_tol_kJ, 0.5 %% of the cycle's net demand energy):\n"
-                 "                     the fair comparison with the non-optimal set\n"
-                 "Ties go to the lower row number.\n\n"
-                 "The paper's priority cases (Moulik & Soeffker 2016, section 7, fig 24):\n"
-                 "  Case 1  the balance NSGA-II ends with               --by knee\n"
-                 "  Case 2  high priority on fuel, less on Delta SoC    --by weights=0.8,0.2\n"
-                 "  Case 3  highest priority on fuel, least on Delta SoC --by weights=1,0\n"
-                 "          (the row of minimum f1)\n"
-                 "With a third objective give three weights (0.8,0.2,0 and 1,0,0).\n"
-                 "On a front close to a straight line (R^2 of a linear fit of f2 on f1 above\n"
-                 "0.99) every point trades at the same rate: --by knee then warns.\n\n"
-                 "  --out PARAMS.ini   file to write (atomically); default RUN/picked.ini\n\n"
-                 "Prints row, by, the objectives (shortest exact decimals; dyn_* when the row was\n"
-                 "re-simulated with the dynamic fidelity), the row's fuel_kJ, h2_g, j_fc_kJ,\n"
-                 "de_store_kJ, e_total_kJ, fuel_sustain_kJ and f1_sustain_* (the charge-corrected\n"
-                 "f1), straight_r2 and out on stdout.\n"
-                 "Exit status: 0 written, 2 bad input (nothing written).\n");
-}
 
 /* One line on stderr: file messages as they are, the others prefixed. */
 static int pick_error(const pmo_err *err)
@@ -78,45 +38,26 @@ static bool same_path(const char *a, const char *run, const char *file)
     return strcmp(a, b) == 0;
 }
 
-int pmopt_cmd_pick(int argc, char **argv)
-{
-    if (pmopt_cli_wants_help(argc, argv)) {
-        pick_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *run_dir = NULL, *by = NULL, *out_path = NULL;
-    for (int i = 1; i < argc; ++i) {
-        const char *v = NULL;
-        if (pmopt_cli_option(argc, argv, &i, "--by", &v)) {
-            if (v == NULL) {
-                return pmopt_cli_usage_error(PICK_CMD, "--by needs a rule (knee, "
-                                                       "weights=W1,W2, epsilon=F2MAX, index=K, "
-                                                       "sustaining[=TOL])");
-            }
-            if (by != NULL) {
-                return pmopt_cli_usage_error(PICK_CMD, "--by given twice");
-            }
-            by = v;
-        } else if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
-            if (v == NULL || v[0] == '\0') {
-                return pmopt_cli_usage_error(PICK_CMD, "--out needs a file name");
-            }
-            out_path = v;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error(PICK_CMD, "unknown option '%s'", argv[i]);
-        } else if (run_dir == NULL) {
-            run_dir = argv[i];
-        } else {
-            return pmopt_cli_usage_error(PICK_CMD, "more than one run directory ('%s')", argv[i]);
-        }
-    }
-    if (run_dir == NULL || run_dir[0] == '\0') {
-        return pmopt_cli_usage_error(PICK_CMD, "no run directory given");
-    }
-    if (by == NULL) {
-        return pmopt_cli_usage_error(PICK_CMD, "--by RULE is required");
-    }
+typedef struct pick_args {
+    const char *run_dir, *by, *out_path;
+} pick_args;
 
+static const pmopt_cli_option pick_table[] = {
+    {.name = "RUN", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(pick_args, run_dir),
+     .help = "the run directory of a campaign ('pmopt optimize')"},
+    {.name = "--by", .arg = "RULE", .type = PMOPT_OPT_STRING,
+     .flags = PMOPT_OPT_REQUIRED | PMOPT_OPT_ONCE, .offset = offsetof(pick_args, by),
+     .help = "the rule that chooses the row (RULE above)"},
+    {.name = "--out", .arg = "PARAMS.ini", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(pick_args, out_path), .default_text = "RUN/picked.ini",
+     .help = "the file to write (atomically)"},
+};
+
+static int pick_run(void *p)
+{
+    const pick_args *a = p;
+    const char *run_dir = a->run_dir, *by = a->by, *out_path = a->out_path;
     pmo_err err;
     pmo_err_clear(&err);
     pmopt_pick_expr ex;
@@ -197,3 +138,47 @@ done:
     free(pf);
     return rc;
 }
+
+const pmopt_cli_command pmopt_cmd_pick = {
+    .name = PICK_CMD,
+    .summary = "choose a point of a campaign's front as a parameter file",
+    PMOPT_CLI_TABLE(pick_table),
+    .description =
+        "Chooses one row of RUN/front.csv (the feasible non-dominated rows of 'pmopt optimize') "
+        "and writes its controller parameters, with the fixed settings of RUN/manifest.ini and a "
+        "provenance line, as PARAMS.ini for 'pmopt simulate --params' and 'pmopt codegen'. "
+        "Never re-optimises: the same pick gives the same bytes.\n\n"
+        "Objectives: f1_<what> (fuel energy, hydrogen or fuel-cell energy), f2_<what> (SoC "
+        "penalty, or the sustaining formulation's degradation, wear or current) and an optional "
+        "f3_<what>, each normalised over the front to fn = (f - min) / (max - min) in [0, 1] (0 "
+        "for a constant objective).\n\n"
+        "RULE:\n\n"
+        "  knee               the row farthest below the line (plane) through the\n"
+        "                     extreme points (the minimum of each objective) in\n"
+        "                     normalised space; with fewer than 3 rows, a degenerate\n"
+        "                     or a straight/concave front: the row nearest (0,0)\n"
+        "  weights=W1,W2[,W3] minimum of sum w_i fn_i, weights >= 0 (not all 0),\n"
+        "                     divided by their sum; one weight per objective\n"
+        "  epsilon=F2MAX      minimum f1 among the rows with f2 <= F2MAX\n"
+        "  index=K            the row whose 'row' column is K\n"
+        "  sustaining[=TOL]   minimum f1 among the charge-sustaining rows,\n"
+        "                     abs(de_store_kJ) <= TOL kJ (default: the run's\n"
+        "                     sustain_tol_kJ, 0.5 % of the cycle's net demand energy):\n"
+        "                     the fair comparison with the non-optimal set\n\n"
+        "Ties go to the lower row number. The paper's priority cases (Moulik & Soeffker 2016, "
+        "section 7, fig 24):\n\n"
+        "  Case 1  the balance NSGA-II ends with                --by knee\n"
+        "  Case 2  high priority on fuel, less on Delta SoC     --by weights=0.8,0.2\n"
+        "  Case 3  highest priority on fuel, least on Delta SoC --by weights=1,0\n"
+        "          (the row of minimum f1)\n\n"
+        "With a third objective give three weights (0.8,0.2,0 and 1,0,0). On a front close to a "
+        "straight line (R^2 of a linear fit of f2 on f1 above 0.99) every point trades at the "
+        "same rate: --by knee then warns.",
+    .output = "Prints row, by, the objectives (shortest exact decimals; dyn_* when the row was "
+              "re-simulated with the dynamic fidelity), the row's fuel_kJ, h2_g, j_fc_kJ, "
+              "de_store_kJ, e_total_kJ, fuel_sustain_kJ and f1_sustain_* (the charge-corrected "
+              "f1), straight_r2 and out on stdout.",
+    .exit_status = "0 written, 2 bad input (nothing written).",
+    .args_size = sizeof(pick_args),
+    .run = pick_run,
+};

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli_options.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "rig.h"
@@ -26,25 +27,6 @@ static volatile sig_atomic_t rigsim_stop_signal = 0;
 static void rigsim_on_signal(int sig)
 {
     rigsim_stop_signal = sig;
-}
-
-static void rigsim_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt rig-sim RIG.ini [--speed X] [--channels fc,bat,sc,load]\n"
-            "                     [--port-file FILE] [--log FILE] [--max-s S]\n\n"
-            "Simulated SCPI instruments for 'pmopt emulate': one TCP port per channel of\n"
-            "RIG.ini on 127.0.0.1 (port = 0 takes any free port), speaking the rig file's\n"
-            "command templates, with a first-order current response (sim_tau_s), a slew\n"
-            "limit (sim_slew_Aps) and seeded measurement noise (sim_noise_A, [rig] sim_seed).\n"
-            "--speed X      model time runs X times faster than the wall clock (use the\n"
-            "               emulator's --speed, default 1)\n"
-            "--channels L   serve only these channels (comma-separated; default: all enabled)\n"
-            "--port-file F  write 'CHANNEL=PORT' lines once every port listens\n"
-            "--log F        record every command and reply: 'T_S CHANNEL rx|tx|-- TEXT'\n"
-            "--max-s S      stop after S seconds of wall time (a guard for scripts)\n"
-            "Runs until SIGINT or SIGTERM.  Exit status: 0 stopped, 1 a socket failed,\n"
-            "2 bad input.\n");
 }
 
 /* "fc,bat" -> serve[]; false on an unknown or repeated name. */
@@ -74,55 +56,50 @@ static bool rigsim_parse_channels(const char *text, bool serve[EMU_N_CHANNELS])
     return true;
 }
 
-int pmopt_cmd_rigsim(int argc, char **argv)
+typedef struct rigsim_args {
+    const char *rig_path, *port_file, *log_path, *channels;
+    double speed, max_s;
+} rigsim_args;
+
+static void rigsim_init(void *p)
 {
-    if (pmopt_cli_wants_help(argc, argv)) {
-        rigsim_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *rig_path = NULL;
-    const char *port_file = NULL;
-    const char *log_path = NULL;
-    double speed = 1.0;
-    double max_s = 0.0;
+    rigsim_args *a = p;
+    a->speed = 1.0;
+}
+
+static const pmopt_cli_option rigsim_table[] = {
+    {.name = "RIG.ini", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(rigsim_args, rig_path),
+     .help = "the rig file: channels, ports, SCPI templates, the sim_* responses"},
+    {.name = "--speed", .arg = "X", .type = PMOPT_OPT_DOUBLE, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(rigsim_args, speed), .lo = 0.01, .hi = 1000.0,
+     .help = "model time runs X times faster than the wall clock (use the emulator's --speed)"},
+    {.name = "--channels", .arg = "LIST", .type = PMOPT_OPT_STRING,
+     .offset = offsetof(rigsim_args, channels), .default_text = "all enabled",
+     .help = "serve only these channels: distinct names out of fc, bat, sc, load, "
+             "comma-separated"},
+    {.name = "--port-file", .arg = "FILE", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(rigsim_args, port_file),
+     .help = "write 'CHANNEL=PORT' lines once every port listens"},
+    {.name = "--log", .arg = "FILE", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(rigsim_args, log_path),
+     .help = "record every command and reply: 'T_S CHANNEL rx|tx|-- TEXT'"},
+    {.name = "--max-s", .arg = "S", .type = PMOPT_OPT_DOUBLE,
+     .offset = offsetof(rigsim_args, max_s), .lo = 0.0, .hi = 1e7, .default_text = "no limit",
+     .help = "stop after S seconds of wall time (a guard for scripts)"},
+};
+
+static int rigsim_run(void *p)
+{
+    const rigsim_args *a = p;
+    const char *rig_path = a->rig_path, *port_file = a->port_file, *log_path = a->log_path;
+    double speed = a->speed, max_s = a->max_s;
     bool serve[EMU_N_CHANNELS] = {true, true, true, true};
     pmo_err err;
     pmo_err_clear(&err);
-    for (int i = 1; i < argc; ++i) {
-        const char *value = NULL;
-        if (pmopt_cli_option(argc, argv, &i, "--speed", &value)) {
-            if (pmopt_cli_parse_double("--speed", value, 0.01, 1000.0, &speed, &err) != PMO_OK) {
-                return pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--max-s", &value)) {
-            if (pmopt_cli_parse_double("--max-s", value, 0.0, 1e7, &max_s, &err) != PMO_OK) {
-                return pmopt_cli_input_error(&err);
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--channels", &value)) {
-            if (value == NULL || !rigsim_parse_channels(value, serve)) {
-                return pmopt_cli_usage_error("rig-sim", "--channels needs distinct names out of "
-                                             "fc, bat, sc, load");
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--port-file", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("rig-sim", "--port-file needs a FILE");
-            }
-            port_file = value;
-        } else if (pmopt_cli_option(argc, argv, &i, "--log", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("rig-sim", "--log needs a FILE");
-            }
-            log_path = value;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error("rig-sim", "unknown option '%s'", argv[i]);
-        } else if (rig_path == NULL) {
-            rig_path = argv[i];
-        } else {
-            return pmopt_cli_usage_error("rig-sim", "unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (rig_path == NULL) {
-        return pmopt_cli_usage_error("rig-sim", "missing RIG.ini");
+    if (a->channels != NULL && !rigsim_parse_channels(a->channels, serve)) {
+        return pmopt_cli_usage_error("rig-sim", "--channels needs distinct names out of "
+                                                "fc, bat, sc, load");
     }
     emu_rig rig;
     if (emu_rig_load(rig_path, true, &rig, &err) != PMO_OK) {
@@ -181,3 +158,20 @@ done:
     }
     return rc;
 }
+
+const pmopt_cli_command pmopt_cmd_rigsim = {
+    .name = "rig-sim",
+    .summary = "simulated SCPI source-sink instruments for 'emulate'",
+    PMOPT_CLI_TABLE(rigsim_table),
+    .description =
+        "Simulated SCPI instruments for 'pmopt emulate': one TCP port per channel of RIG.ini on "
+        "127.0.0.1 (port = 0 takes any free port), speaking the rig file's command templates, "
+        "with a first-order current response (sim_tau_s), a slew limit (sim_slew_Aps) and "
+        "seeded measurement noise (sim_noise_A, [rig] sim_seed). Runs until SIGINT or SIGTERM.",
+    .output = "Prints one line per channel served: 'rig-sim: channel NAME (LABEL) on "
+              "127.0.0.1:PORT'.",
+    .exit_status = "0 stopped, 1 a socket failed, 2 bad input.",
+    .args_size = sizeof(rigsim_args),
+    .init = rigsim_init,
+    .run = rigsim_run,
+};

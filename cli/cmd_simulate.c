@@ -11,40 +11,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_common.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "simulate.h"
 #include "pm_meta.h"
 #include "units.h"
-
-static void simulate_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt simulate CONFIG [--params FILE.ini] [--fidelity fast|dynamic]\n"
-            "                      [--cycle FILE.csv] [--out DIR] [--charge-balance]\n"
-            "                      [--set SECTION.KEY=VALUE]...\n\n"
-            "Closed loop of the online controller on the plant and cycle of CONFIG.\n"
-            "--params   controller parameter file (default: the built-in non-optimal set,\n"
-            "           as in configs/nonoptimal.ini)\n"
-            "--fidelity fast (quasi-static converters, default) or dynamic (CVODE, Cuk + PI)\n"
-            "--out DIR  write DIR/trace.csv (every sample) and PNG plots\n"
-            "--charge-balance  run the set from 12 initial SoCs (battery 0.45, 0.55, 0.65,\n"
-            "           0.75 x supercap 0.5, 0.65, 0.8) in the chosen fidelity, regress fuel on\n"
-            "           the stored-energy change (SAE J1711 style) and on its battery and\n"
-            "           supercap parts, and print both fits and the points\n"
-            "--set      override one key of CONFIG (repeatable), checked as the file is\n\n"
-            "Prints key=value lines: fuel_kJ (hydrogen x LHV), h2_g (eq 49), j_fc_kJ (eq 50),\n"
-            "de_store_kJ (stored energy end - start; de_bat_kJ, de_sc_kJ its parts),\n"
-            "e_total_kJ (J_FC - de_store: what the sources gave), fuel_sustain_kJ (fuel at\n"
-            "de_store = 0, with the set's own fast charge balance unless --charge-balance;\n"
-            "fuel_sustain_each_kJ: every storage at zero change, from the fit on both parts),\n"
-            "e_terminal_kJ (fig 25), the losses\n"
-            "(converters, battery, supercap; the supercap's split into its series path and\n"
-            "its self-discharge on the fast plant), dsoc_bat, dsoc_sc, penalty, SoC ranges,\n"
-            "aging (fc_degradation_pct, Pei et al. 2008; bat_wear_pct, Wang et al. 2011),\n"
-            "mode_share.<mode> (share of samples), wall_ms.\n"
-            "Exit status: 0 ok, 1 the simulation failed, 2 bad input.\n");
-}
 
 static void print_fit(const char *suffix, const char *unit, const cb_fit *f,
                       const cb_fit_each *fe)
@@ -123,67 +95,54 @@ static void print_result(const simulate_result *out, plant_fidelity fidelity, bo
     }
 }
 
-int pmopt_cmd_simulate(int argc, char **argv)
-{
-    if (pmopt_cli_wants_help(argc, argv)) {
-        simulate_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *config_path = NULL;
-    const char *cycle_path = NULL;
-    const char *params_path = NULL;
-    const char *out_dir = NULL;
-    bool want_balance = false;
-    pmopt_cli_sets sets = {{NULL}, 0};
-    plant_fidelity fidelity = PLANT_FIDELITY_FAST;
-    for (int i = 1; i < argc; ++i) {
-        const char *value = NULL;
-        bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, "simulate", &sets, &bad)) {
-            if (bad) {
-                return PMOPT_EXIT_INPUT;
-            }
-        } else if (pmopt_cli_option(argc, argv, &i, "--cycle", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("simulate", "--cycle needs a FILE.csv");
-            }
-            cycle_path = value;
-        } else if (pmopt_cli_option(argc, argv, &i, "--params", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("simulate", "--params needs a FILE.ini");
-            }
-            params_path = value;
-        } else if (pmopt_cli_option(argc, argv, &i, "--out", &value)) {
-            if (value == NULL) {
-                return pmopt_cli_usage_error("simulate", "--out needs a DIR");
-            }
-            out_dir = value;
-        } else if (pmopt_cli_option(argc, argv, &i, "--fidelity", &value)) {
-            if (value == NULL || !plant_fidelity_parse(value, &fidelity)) {
-                return pmopt_cli_usage_error("simulate", "--fidelity needs fast or dynamic");
-            }
-        } else if (strcmp(argv[i], "--charge-balance") == 0) {
-            want_balance = true;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error("simulate", "unknown option '%s'", argv[i]);
-        } else if (config_path == NULL) {
-            config_path = argv[i];
-        } else {
-            return pmopt_cli_usage_error("simulate", "unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (config_path == NULL) {
-        return pmopt_cli_usage_error("simulate", "missing CONFIG");
-    }
+typedef struct simulate_args {
+    simulate_request rq;
+    const char *fidelity;
+    pmopt_cli_list sets;
+} simulate_args;
 
-    simulate_request rq = {.config_path = config_path,
-                           .params_path = params_path,
-                           .cycle_path = cycle_path,
-                           .out_dir = out_dir,
-                           .fidelity = fidelity,
-                           .charge_balance = want_balance,
-                           .sets = sets.v,
-                           .n_sets = sets.n};
+static const char *fidelity_at(size_t i)
+{
+    return i <= PLANT_FIDELITY_DYNAMIC ? plant_fidelity_name((plant_fidelity)i) : NULL;
+}
+
+static const pmopt_cli_option simulate_table[] = {
+    PMOPT_CLI_CONFIG_ARG(simulate_args, rq.config_path),
+    {.name = "--params", .arg = "FILE.ini", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(simulate_args, rq.params_path),
+     .default_text = "the built-in non-optimal set, as in configs/nonoptimal.ini",
+     .help = "the controller parameter file"},
+    {.name = "--fidelity", .type = PMOPT_OPT_ENUM,
+     .offset = offsetof(simulate_args, fidelity), .choice_at = fidelity_at,
+     .default_text = "fast",
+     .help = "fast (quasi-static converters) or dynamic (CVODE, Cuk + PI)"},
+    PMOPT_CLI_CYCLE_OPTION(simulate_args, rq.cycle_path),
+    {.name = "--out", .arg = "DIR", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(simulate_args, rq.out_dir),
+     .help = "write DIR/trace.csv (every sample) and PNG plots"},
+    {.name = "--charge-balance", .type = PMOPT_OPT_FLAG,
+     .offset = offsetof(simulate_args, rq.charge_balance),
+     .help = "run the set from 12 initial SoCs (battery 0.45, 0.55, 0.65, 0.75 x supercap 0.5, "
+             "0.65, 0.8) in the chosen fidelity, regress fuel on the stored-energy change (SAE "
+             "J1711 style) and on its battery and supercap parts, and print both fits and the "
+             "points"},
+    PMOPT_CLI_SET_OPTION(simulate_args, sets),
+};
+
+static int simulate_run(void *p)
+{
+    simulate_args *a = p;
+    simulate_request rq = a->rq;
+    rq.sets = a->sets.v;
+    rq.n_sets = a->sets.n;
+    rq.fidelity = PLANT_FIDELITY_FAST;
+    if (a->fidelity != NULL && !plant_fidelity_parse(a->fidelity, &rq.fidelity)) {
+        return pmopt_cli_usage_error("simulate", "--fidelity '%s' (expected fast or dynamic)",
+                                     a->fidelity);
+    }
+    plant_fidelity fidelity = rq.fidelity;
+    bool want_balance = rq.charge_balance;
+    const char *out_dir = rq.out_dir;
     simulate_result *out = malloc(sizeof *out);
     if (out == NULL) {
         fprintf(stderr, "pmopt simulate: out of memory\n");
@@ -206,3 +165,23 @@ int pmopt_cmd_simulate(int argc, char **argv)
     free(out);
     return PMOPT_EXIT_OK;
 }
+
+const pmopt_cli_command pmopt_cmd_simulate = {
+    .name = "simulate",
+    .summary = "closed loop of the online controller on plant and cycle",
+    PMOPT_CLI_TABLE(simulate_table),
+    .description = "The closed loop of the online controller on the plant and cycle of CONFIG.",
+    .output =
+        "Prints key=value lines: fuel_kJ (hydrogen x LHV), h2_g (eq 49), j_fc_kJ (eq 50), "
+        "de_store_kJ (stored energy end - start; de_bat_kJ, de_sc_kJ its parts), e_total_kJ "
+        "(J_FC - de_store: what the sources gave), fuel_sustain_kJ (fuel at de_store = 0, with "
+        "the set's own fast charge balance unless --charge-balance; fuel_sustain_each_kJ: every "
+        "storage at zero change, from the fit on both parts), e_terminal_kJ (fig 25), the losses "
+        "(converters, battery, supercap; the supercap's split into its series path and its "
+        "self-discharge on the fast plant), dsoc_bat, dsoc_sc, penalty, SoC ranges, aging "
+        "(fc_degradation_pct, Pei et al. 2008; bat_wear_pct, Wang et al. 2011), "
+        "mode_share.<mode> (share of samples), wall_ms.",
+    .exit_status = "0 ok, 1 the simulation failed, 2 bad input.",
+    .args_size = sizeof(simulate_args),
+    .run = simulate_run,
+};

@@ -1,5 +1,5 @@
 /*
- * cmd_study.c -- 'pmopt study priority RUN [--out DIR]': argv and printing
+ * cmd_study.c -- 'pmopt study priority RUN [--out DIR]': the option table and printing
  * around campaign_study_priority (campaign/study.h documents the cases and
  * the files).
  */
@@ -8,73 +8,38 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_options.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "study.h"
 #include "units.h"
 
-static void study_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt study priority RUN [--out DIR] [--set SECTION.KEY=VALUE]...\n\n"
-            "The paper's priority cases (section 7, fig 24) from the front of campaign RUN:\n"
-            "  Case 1 --by knee, Case 2 --by weights=0.8,0.2, Case 3 --by weights=1,0\n"
-            "each simulated (fast fidelity) on the run's plant (RUN/config.ini with the --set\n"
-            "overrides and the overrides recorded in RUN/manifest.ini), beside the built-in\n"
-            "non-optimal set and its charge balance (SAE J1711 style).\n\n"
-            "  --out DIR   output directory (default RUN/study_priority)\n"
-            "  --set S.K=V override one key of the run's config (repeatable; checked as the\n"
-            "              file is; replaces a recorded override of the same key)\n\n"
-            "Writes DIR/priority.csv (case, rule, front_row, fuel_kJ, h2_g, j_fc_kJ,\n"
-            "de_store_kJ, e_total_kJ = J_FC - dE_store, fuel_sustain_kJ, e_terminal_kJ (fig\n"
-            "25), e_load_kJ, unmet_kJ, the losses with their resistive / self-discharge\n"
-            "split, dsoc_bat, dsoc_sc, penalty, soc_bat_min, soc_sc_std, soc_bat_range),\n"
-            "case<N>.ini, trace_case<N>.csv, priority.png/.svg (SoC_b, SoC_sc, P_FC) and\n"
-            "report.md.\n"
-            "Exit status: 0 done, 1 a simulation failed, 2 bad input.\n");
-}
+typedef struct study_args {
+    const char *kind, *run_dir, *out_dir;
+    pmopt_cli_list sets;
+} study_args;
 
-int pmopt_cmd_study(int argc, char **argv)
+static const char *const study_kinds[] = {"priority", NULL};
+
+static const pmopt_cli_option study_table[] = {
+    {.name = "STUDY", .type = PMOPT_OPT_ENUM, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(study_args, kind), .choices = study_kinds,
+     .help = "the study (priority: the paper's priority cases)"},
+    {.name = "RUN", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_REQUIRED,
+     .offset = offsetof(study_args, run_dir),
+     .help = "the run directory of a campaign ('pmopt optimize')"},
+    {.name = "--out", .arg = "DIR", .type = PMOPT_OPT_PATH, .offset = offsetof(study_args, out_dir),
+     .default_text = "RUN/study_priority", .help = "the output directory"},
+    {.name = "--set", .arg = "SECTION.KEY=VALUE", .type = PMOPT_OPT_STRING,
+     .flags = PMOPT_OPT_REPEAT, .offset = offsetof(study_args, sets), .max = PMOPT_MAX_SETS,
+     .help = "overrides one key of the run's config, checked as the file is (replaces a recorded "
+             "override of the same key)"},
+};
+
+static int study_cmd_run(void *p)
 {
-    if (pmopt_cli_wants_help(argc, argv)) {
-        study_usage(stdout);
-        return PMOPT_EXIT_OK;
-    }
-    const char *kind = NULL, *run_dir = NULL, *out_dir = NULL;
-    pmopt_cli_sets sets = {{NULL}, 0};
-    for (int i = 1; i < argc; ++i) {
-        const char *v = NULL;
-        bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, "study", &sets, &bad)) {
-            if (bad) {
-                return PMOPT_EXIT_INPUT;
-            }
-            continue;
-        }
-        if (pmopt_cli_option(argc, argv, &i, "--out", &v)) {
-            if (v == NULL) {
-                return pmopt_cli_usage_error("study", "--out needs a DIR");
-            }
-            out_dir = v;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return pmopt_cli_usage_error("study", "unknown option '%s'", argv[i]);
-        } else if (kind == NULL) {
-            kind = argv[i];
-        } else if (run_dir == NULL) {
-            run_dir = argv[i];
-        } else {
-            return pmopt_cli_usage_error("study", "unexpected argument '%s'", argv[i]);
-        }
-    }
-    if (kind == NULL) {
-        return pmopt_cli_usage_error("study", "missing the study (expected 'priority')");
-    }
-    if (strcmp(kind, "priority") != 0) {
-        return pmopt_cli_usage_error("study", "unknown study '%s' (expected 'priority')", kind);
-    }
-    if (run_dir == NULL) {
-        return pmopt_cli_usage_error("study", "missing RUN");
-    }
+    const study_args *a = p;
+    const char *run_dir = a->run_dir, *out_dir = a->out_dir;
     if (strlen(run_dir) > STUDY_PATH_LEN - 100 ||
         (out_dir != NULL && strlen(out_dir) > STUDY_PATH_LEN - 100)) {
         return pmopt_cli_usage_error("study", "RUN or --out DIR is longer than %d characters",
@@ -87,7 +52,7 @@ int pmopt_cmd_study(int argc, char **argv)
     }
     pmo_err err;
     pmo_err_clear(&err);
-    pmo_status st = campaign_study_priority(run_dir, out_dir, sets.v, sets.n, res, &err);
+    pmo_status st = campaign_study_priority(run_dir, out_dir, a->sets.v, a->sets.n, res, &err);
     if (st != PMO_OK) {
         free(res);
         return pmopt_cli_fail("study", st, &err);
@@ -134,3 +99,24 @@ int pmopt_cmd_study(int argc, char **argv)
     free(res);
     return PMOPT_EXIT_OK;
 }
+
+const pmopt_cli_command pmopt_cmd_study = {
+    .name = "study",
+    .summary = "priority cases of one run's front (fig 24)",
+    PMOPT_CLI_TABLE(study_table),
+    .description =
+        "The paper's priority cases (section 7, fig 24) from the front of campaign RUN:\n\n"
+        "  Case 1 --by knee, Case 2 --by weights=0.8,0.2, Case 3 --by weights=1,0\n\n"
+        "each simulated (fast fidelity) on the run's plant (RUN/config.ini with the --set "
+        "overrides and the overrides recorded in RUN/manifest.ini), beside the built-in "
+        "non-optimal set and its charge balance (SAE J1711 style).",
+    .output = "Writes DIR/priority.csv (case, rule, front_row, fuel_kJ, h2_g, j_fc_kJ, "
+              "de_store_kJ, e_total_kJ = J_FC - dE_store, fuel_sustain_kJ, e_terminal_kJ (fig "
+              "25), e_load_kJ, unmet_kJ, the losses with their resistive / self-discharge split, "
+              "dsoc_bat, dsoc_sc, penalty, soc_bat_min, soc_sc_std, soc_bat_range), case<N>.ini, "
+              "trace_case<N>.csv, priority.png/.svg (SoC_b, SoC_sc, P_FC) and report.md; prints "
+              "each case's key=value lines.",
+    .exit_status = "0 done, 1 a simulation failed, 2 bad input.",
+    .args_size = sizeof(study_args),
+    .run = study_cmd_run,
+};

@@ -12,24 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_common.h"
 #include "cli_util.h"
 #include "cmds.h"
 #include "verify_run.h"
 
 #define VERIFY_MAX_CHECKS 64
-
-static void verify_usage(FILE *out)
-{
-    fprintf(out,
-            "usage: pmopt verify [CONFIG] [--cycle FILE.csv] [--out DIR]\n"
-            "                    [--set SECTION.KEY=VALUE]...\n\n"
-            "Runs the section-4 model checks on the components of CONFIG (default\n"
-            "configs/reference.ini) and prints one line per check:\n"
-            "  NAME measured=... expected=... tol=... PASS|FAIL\n"
-            "--out DIR writes CSV traces and PNG plots (gnuplot) into DIR.\n"
-            "--set overrides one key of CONFIG (repeatable), checked as the file is.\n"
-            "Exit status: 0 all checks pass, 1 a check failed, 2 bad input.\n");
-}
 
 static void print_check(const plant_check *c)
 {
@@ -43,44 +31,39 @@ static void print_check(const plant_check *c)
     }
 }
 
-int pmopt_cmd_verify(int argc, char **argv)
-{
-    const char *config_path = "configs/reference.ini";
-    const char *cycle_path = NULL;
-    const char *out_dir = NULL;
-    pmopt_cli_sets sets = {{NULL}, 0};
-    for (int i = 1; i < argc; ++i) {
-        bool bad = false;
-        if (pmopt_cli_set_option(argc, argv, &i, "verify", &sets, &bad)) {
-            if (bad) {
-                return PMOPT_EXIT_INPUT;
-            }
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            verify_usage(stdout);
-            return PMOPT_EXIT_OK;
-        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
-            out_dir = argv[++i];
-        } else if (strcmp(argv[i], "--cycle") == 0 && i + 1 < argc) {
-            cycle_path = argv[++i];
-        } else if (argv[i][0] != '-') {
-            config_path = argv[i];
-        } else {
-            fprintf(stderr, "pmopt verify: unknown or incomplete option '%s' (try --help)\n",
-                    argv[i]);
-            return PMOPT_EXIT_INPUT;
-        }
-    }
+typedef struct verify_args {
+    verify_request rq;
+    pmopt_cli_list sets;
+} verify_args;
 
+static void verify_init(void *p)
+{
+    verify_args *a = p;
+    a->rq.config_path = "configs/reference.ini";
+}
+
+static const pmopt_cli_option verify_table[] = {
+    {.name = "CONFIG", .type = PMOPT_OPT_PATH, .flags = PMOPT_OPT_DEFAULT,
+     .offset = offsetof(verify_args, rq.config_path),
+     .help = "the configuration whose components are checked"},
+    PMOPT_CLI_CYCLE_OPTION(verify_args, rq.cycle_path),
+    {.name = "--out", .arg = "DIR", .type = PMOPT_OPT_PATH,
+     .offset = offsetof(verify_args, rq.out_dir),
+     .help = "write CSV traces and PNG plots (gnuplot; figs 9-13) into DIR"},
+    PMOPT_CLI_SET_OPTION(verify_args, sets),
+};
+
+static int verify_run(void *p)
+{
+    verify_args *a = p;
+    verify_request rq = a->rq;
+    rq.sets = a->sets.v;
+    rq.n_sets = a->sets.n;
     pmo_err err, note;
     pmo_err_clear(&err);
     pmo_err_clear(&note);
     plant_check items[VERIFY_MAX_CHECKS];
     plant_check_list list = {items, 0, VERIFY_MAX_CHECKS};
-    verify_request rq = {.config_path = config_path,
-                         .sets = sets.v,
-                         .n_sets = sets.n,
-                         .cycle_path = cycle_path,
-                         .out_dir = out_dir};
     pmo_status st = campaign_verify(&rq, &list, &note, &err);
     if (st != PMO_OK) {
         return pmopt_cli_fail("verify", st, &err);
@@ -96,3 +79,17 @@ int pmopt_cmd_verify(int argc, char **argv)
     }
     return failed == 0 ? PMOPT_EXIT_OK : PMOPT_EXIT_FAIL;
 }
+
+const pmopt_cli_command pmopt_cmd_verify = {
+    .name = "verify",
+    .summary = "component model checks against the paper's section 4",
+    PMOPT_CLI_TABLE(verify_table),
+    .description = "Runs the section-4 model checks (battery pulse test, supercap charge test, "
+                   "DC/DC step test, NEDC demand calibration) on the components of CONFIG.",
+    .output = "Prints one line per check, 'NAME measured=... expected=... tol=... PASS|FAIL', "
+              "then 'verify: N checks, P passed, F failed'.",
+    .exit_status = "0 all checks pass, 1 a check failed, 2 bad input.",
+    .args_size = sizeof(verify_args),
+    .init = verify_init,
+    .run = verify_run,
+};

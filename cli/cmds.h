@@ -1,12 +1,16 @@
 /*
- * cmds.h -- the pmopt subcommands.  Each takes the arguments after its name
- * (argv[0] is the subcommand name) and returns the process exit status:
- * 0 success, 1 a check or run failed, 2 bad input (usage, config, files).
- * Only cli/ prints or exits.
+ * cmds.h -- the pmopt subcommands.  Each is an option table and a run
+ * function (cli_options.h) in its own cli/cmd_*.c; run through
+ * pmopt_cli_run_command it returns the process exit status: 0 success, 1 a
+ * check or run failed, 2 bad input (usage, config, files).  Only cli/
+ * prints or exits.
  */
 #ifndef PMOPT_CMDS_H
 #define PMOPT_CMDS_H
 
+#include <stddef.h>
+
+#include "cli_options.h"
 #include "pmo_version.h"
 
 /* Exit statuses shared by every subcommand. */
@@ -14,24 +18,31 @@
 #define PMOPT_EXIT_FAIL 1
 #define PMOPT_EXIT_INPUT 2
 
-int pmopt_cmd_demand(int argc, char **argv);
-int pmopt_cmd_verify(int argc, char **argv);
-int pmopt_cmd_testproblem(int argc, char **argv);
-int pmopt_cmd_simulate(int argc, char **argv);
-int pmopt_cmd_codegen(int argc, char **argv);
-int pmopt_cmd_optimize(int argc, char **argv);
-int pmopt_cmd_pick(int argc, char **argv);
-int pmopt_cmd_sweep(int argc, char **argv);
-int pmopt_cmd_study(int argc, char **argv);
-int pmopt_cmd_emulate(int argc, char **argv);
-int pmopt_cmd_rigsim(int argc, char **argv);
-int pmopt_cmd_dp(int argc, char **argv);
-int pmopt_cmd_ecms(int argc, char **argv);
-int pmopt_cmd_patterns(int argc, char **argv);
-int pmopt_cmd_evaluate(int argc, char **argv);
+extern const pmopt_cli_command pmopt_cmd_demand;
+extern const pmopt_cli_command pmopt_cmd_verify;
+extern const pmopt_cli_command pmopt_cmd_testproblem;
+extern const pmopt_cli_command pmopt_cmd_simulate;
+extern const pmopt_cli_command pmopt_cmd_codegen;
+extern const pmopt_cli_command pmopt_cmd_optimize;
+extern const pmopt_cli_command pmopt_cmd_pick;
+extern const pmopt_cli_command pmopt_cmd_sweep;
+extern const pmopt_cli_command pmopt_cmd_study;
+extern const pmopt_cli_command pmopt_cmd_emulate;
+extern const pmopt_cli_command pmopt_cmd_rigsim;
+extern const pmopt_cli_command pmopt_cmd_dp;
+extern const pmopt_cli_command pmopt_cmd_ecms;
+extern const pmopt_cli_command pmopt_cmd_patterns;
+extern const pmopt_cli_command pmopt_cmd_evaluate;
 
-/* The whole program (cli/main.c): argv[1] names the command.  pmopt's
- * main is this; pmopt-mpi's (cli/main_mpi.c) calls it on rank 0. */
+/* Every command, in the order 'pmopt --help' lists them; '*n' their count. */
+const pmopt_cli_command *const *pmopt_cli_commands(size_t *n);
+
+/* The command called 'name', NULL when none. */
+const pmopt_cli_command *pmopt_cli_command_find(const char *name);
+
+/* The whole program: argv[1] names the command ('pmopt help ...' and
+ * 'pmopt --version' included).  pmopt's main is this (cli/main.c);
+ * pmopt-mpi's (cli/main_mpi.c) calls it on rank 0. */
 int pmopt_cli_main(int argc, char **argv);
 
 #endif /* PMOPT_CMDS_H */

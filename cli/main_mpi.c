@@ -13,29 +13,34 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli_campaign.h"
+#include "cli_util.h"
 #include "cmds.h"
 #include "mpi_eval.h"
 
-/* "RANK:BATCH" with RANK >= 1; false for anything else. */
+/* "RANK:BATCH" with RANK >= 1 (the numbers as the option parser reads
+ * them, cli_util.h); false for anything else. */
 static bool parse_test_die(const char *text, int *rank, size_t *batch)
 {
-    char *end = NULL;
-    long r = strtol(text, &end, 10);
-    if (end == text || *end != ':' || r < 1 || r > 1000000) {
+    const char *colon = strchr(text, ':');
+    char rank_s[16];
+    if (colon == NULL || (size_t)(colon - text) >= sizeof rank_s) {
         return false;
     }
-    const char *b = end + 1;
-    unsigned long long v = strtoull(b, &end, 10);
-    if (end == b || *end != '\0') {
+    memcpy(rank_s, text, (size_t)(colon - text));
+    rank_s[colon - text] = '\0';
+    size_t r = 0;
+    pmo_err err;
+    if (pmopt_cli_parse_size("RANK", rank_s, 1, 1000000, &r, &err) != PMO_OK ||
+        pmopt_cli_parse_size("BATCH", colon + 1, 0, SIZE_MAX, batch, &err) != PMO_OK) {
         return false;
     }
     *rank = (int)r;
-    *batch = (size_t)v;
     return true;
 }
 

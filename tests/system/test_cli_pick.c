@@ -446,10 +446,10 @@ static void bad_runs_exit_2_and_write_nothing(void **state)
         {"--by epsilon=-0.001", "pmopt pick: --by 'epsilon=-0.001' selects nothing"},
         {"--by index=999", "pmopt pick: --by 'index=999' selects nothing"},
         {"", "pmopt pick: --by RULE is required"},
-        {"--by", "pmopt pick: --by needs a rule"},
+        {"--by", "pmopt pick: --by needs RULE"},
         {"--by knee --frobnicate", "pmopt pick: unknown option '--frobnicate'"},
         {"--by knee --by index=1", "pmopt pick: --by given twice"},
-        {"--by knee extra", "pmopt pick: more than one run directory ('extra')"},
+        {"--by knee extra", "pmopt pick: unexpected argument 'extra' (more than one RUN)"},
     };
     for (size_t i = 0; i < sizeof bad_by / sizeof bad_by[0]; ++i) {
         pick(&r, "'%s/b8' %s", ctx.dir, bad_by[i].args);
@@ -460,7 +460,7 @@ static void bad_runs_exit_2_and_write_nothing(void **state)
         assert_false(exists(path));
     }
     pick(&r, "--by knee");
-    expect_bad(&r, "pmopt pick: no run directory given", NULL);
+    expect_bad(&r, "pmopt pick: missing RUN, the run directory", NULL);
     /* --out onto the run's own files is refused, the front is unchanged */
     static char before[65536], after[65536];
     snprintf(path, sizeof path, "%s/b8/front.csv", ctx.dir);

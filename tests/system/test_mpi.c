@@ -289,7 +289,7 @@ static void bad_input_one_line(void **state)
         const char *prefix; /* NULL: FILE:LINE: */
     } cases[] = {
         {"optimize tests/data/bad_cfg_bool.ini --out '%s' --quiet", NULL},
-        {"optimize " CFG " --out '%s' --pop 7 --quiet", "pmopt optimize: --pop"},
+        {"optimize " CFG " --out '%s' --pop 7 --quiet", "--pop: 7 is odd"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         snprintf(args, sizeof args, cases[k].args, run);
