@@ -1,7 +1,9 @@
 # pmopt -- build, test, bench, run.  Objects under $(BUILD); nothing is built
-# into the source tree.  Every target first runs 'deps', which installs the
-# Debian packages that are missing (apt-get update first) and does nothing
-# when all are present.
+# into the source tree.  The targets that run something (test, run, bench,
+# ...: RUN_GOALS below) first run 'deps', scripts/install-deps.sh, which
+# installs the Debian packages that are missing (apt-get update first) and
+# does nothing when all are present; every compile of such a make waits for
+# it.  A plain build ('make', 'make all') never calls apt or dpkg.
 
 CC      ?= cc
 BUILD   ?= build
@@ -38,9 +40,14 @@ SUNLIBS := -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
            -lsundials_sunlinsoldense
 LDLIBS  := $(SUNLIBS) -linih -fopenmp -lm
 
-DEB_PKGS := libsundials-dev libinih-dev libcmocka-dev gnuplot-nox gcc-arm-none-eabi \
-            libnewlib-arm-none-eabi qemu-system-arm cppcheck
-DEPS_STAMP := build/.deps-ok
+# The Debian packages are listed in scripts/install-deps.sh (groups base,
+# mpi, fuzz, valgrind).
+DEPS_STAMP ?= build/.deps-ok
+RUN_GOALS  := deps test test-loaded run durability patterns bench asan cross layers valgrind \
+              mpi pil pil-build pil-bench fuzz fuzz-smoke fuzz-build fuzz-deps memcheck
+# Order-only prerequisite of every compile when a goal runs something: the
+# packages are in place before the first compiler starts, at any -j.
+NEED_DEPS  := $(if $(filter $(RUN_GOALS),$(MAKECMDGOALS)),$(DEPS_STAMP))
 
 COMMON_SRC := $(wildcard common/*.c)
 PLANT_SRC  := $(wildcard plant/*.c)
@@ -69,26 +76,20 @@ PMOPT     := $(BUILD)/pmopt
 .SECONDARY:
 .PHONY: durability test-loaded all deps test bench run asan valgrind clean cross layers patterns
 
-all: deps $(PMOPT) $(TESTS) $(BENCHES)
+all: $(PMOPT) $(TESTS) $(BENCHES)
 
 # Installs only what is missing; the stamp makes the check free afterwards
-# (and is redone when this file, and so possibly DEB_PKGS, changes).
+# (and is redone when the script, and so possibly its lists, changes).
 deps: $(DEPS_STAMP)
-$(DEPS_STAMP): Makefile
-	@missing=""; for p in $(DEB_PKGS); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "deps: installing$$missing (apt-get, this can take a few minutes)"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
-	fi
+$(DEPS_STAMP): scripts/install-deps.sh
+	@sh scripts/install-deps.sh base
 	@mkdir -p $(@D) && touch $@
 
-$(BUILD)/obj/controller/%.o: controller/%.c Makefile | $(DEPS_STAMP)
+$(BUILD)/obj/controller/%.o: controller/%.c Makefile | $(NEED_DEPS)
 	@mkdir -p $(@D)
 	$(CC) $(CTRL_CFLAGS) -c $< -o $@
 
-$(BUILD)/obj/%.o: %.c Makefile | $(DEPS_STAMP)
+$(BUILD)/obj/%.o: %.c Makefile | $(NEED_DEPS)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
 
@@ -113,7 +114,7 @@ $(BUILD)/bench/%: $(call obj,bench/%.c) $(LIBPMOPT)
 # of 'make test'; 'make asan' runs the suite again without it (the fuzzers
 # are built with the sanitizers already).
 FUZZ_SMOKE ?= fuzz-smoke
-test: all cross layers $(FUZZ_SMOKE)
+test: deps all cross layers $(FUZZ_SMOKE)
 	@if command -v $(MPICC) >/dev/null 2>&1; then $(MAKE) --no-print-directory mpi || exit 1; fi
 	@pass=0; fail=0; failed=""; for t in $(TESTS); do \
 	  echo "== $$t"; \
@@ -126,20 +127,19 @@ test: all cross layers $(FUZZ_SMOKE)
 # pmopt-mpi: pmopt on the ranks of an MPI job (README "On a cluster"), built
 # with mpicc from the same library plus mpi/ and cli/main_mpi.c; the plain
 # build above never sees MPI.  Installs OpenMPI when mpicc is missing (it
-# normally comes with libsundials-dev).  'make test' builds it and runs
-# tests/system/test_mpi.c on it when mpicc is present.
+# normally comes with libsundials-dev; install-deps.sh's group mpi).  'make
+# test' builds it and runs tests/system/test_mpi.c on it when mpicc is
+# present.
 MPICC        ?= mpicc
-MPI_DEB_PKGS := openmpi-bin libopenmpi-dev
 MPI_STAMP    := build/.deps-mpi-ok
 PMOPT_MPI    := $(BUILD)/pmopt-mpi
 MPI_OBJS     := $(patsubst %.c,$(BUILD)/mpi/obj/%.o,$(wildcard mpi/*.c) cli/main_mpi.c)
-$(MPI_STAMP): Makefile
-	@command -v $(MPICC) >/dev/null 2>&1 || { echo "mpi: installing $(MPI_DEB_PKGS) (apt-get)"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB_PKGS) >/dev/null; } || exit 1
+$(MPI_STAMP): scripts/install-deps.sh | $(DEPS_STAMP)
+	@command -v $(MPICC) >/dev/null 2>&1 || sh scripts/install-deps.sh mpi
 	@mkdir -p $(@D) && touch $@
 $(BUILD)/mpi/obj/mpi/%.o: LAYER_INC = $(INC_mpi)
 $(BUILD)/mpi/obj/cli/%.o: LAYER_INC = $(INC_cli) -Impi
-$(BUILD)/mpi/obj/%.o: %.c Makefile | $(DEPS_STAMP) $(MPI_STAMP)
+$(BUILD)/mpi/obj/%.o: %.c Makefile | $(NEED_DEPS) $(MPI_STAMP)
 	@mkdir -p $(@D)
 	$(MPICC) $(ALL_CFLAGS) -c $< -o $@
 $(PMOPT_MPI): $(MPI_OBJS) $(LIBPMOPT)
@@ -149,7 +149,7 @@ mpi: deps $(MPI_STAMP) $(PMOPT_MPI)
 
 # Every benchmark runs even when one fails (bench_emulate fails on a
 # deadline miss, which a shared VM gives); the failures are listed at the end.
-bench: all
+bench: deps all
 	@failed=; for b in $(BENCHES); do echo "== $$b"; $$b || failed="$$failed $$b"; done; \
 	  echo "== bench/bench_run.sh"; bench/bench_run.sh $(PMOPT) $(BUILD)/bench_run || failed="$$failed bench_run"; \
 	  if [ -n "$$failed" ]; then echo "bench: failed:$$failed"; exit 1; fi
@@ -215,33 +215,19 @@ layers: deps
 
 # The main job: a campaign on the paper's reference set-up (about two minutes
 # on two cores), its knee picked and generated as a C header, with the knee's
-# closed loop simulated for the plots.  RUN_DIR is started afresh each time.
+# closed loop simulated for the plots (scripts/run.sh; RUN_OPTS, RUN_BUDGET
+# and RUN_CONFIG given on the command line reach it).  RUN_DIR is started
+# afresh each time.
 RUN_DIR ?= $(BUILD)/run
-run: all
-	@rm -rf $(RUN_DIR)
-	$(PMOPT) optimize configs/reference.ini --out $(RUN_DIR) --benchmarks
-	$(PMOPT) pick $(RUN_DIR) --by sustaining --out $(RUN_DIR)/picked.ini
-	$(PMOPT) codegen $(RUN_DIR)/picked.ini --out $(RUN_DIR)/pm_params_picked.h --symbol pm_picked
-	$(PMOPT) simulate configs/reference.ini --params $(RUN_DIR)/picked.ini --out $(RUN_DIR)/picked_closed_loop > $(RUN_DIR)/picked_closed_loop.txt
-	@echo
-	@echo "== make run: done"
-	@echo "front (CSV):          $(RUN_DIR)/front.csv"
-	@echo "plots:                $(RUN_DIR)/front.png $(RUN_DIR)/convergence.png $(RUN_DIR)/picked_closed_loop/closed_loop.png"
-	@echo "report:               $(RUN_DIR)/report.md"
-	@echo "picked parameters:    $(RUN_DIR)/picked.ini (the least-fuel charge-sustaining row)"
-	@echo "generated C header:   $(RUN_DIR)/pm_params_picked.h"
-	@echo "picked closed loop:   $(RUN_DIR)/picked_closed_loop.txt"
-	@grep -E '^(fuel_kJ|de_store_kJ|fuel_sustain_kJ|fuel_sustain_each_kJ|unmet_kJ)=' $(RUN_DIR)/picked_closed_loop.txt
-	@grep -E '^(nonopt_f1_sustain(_each)?|bench_dp_fast_f1|bench_ecms_f1) = ' $(RUN_DIR)/manifest.ini
+run: deps all
+	@PMOPT=$(PMOPT) RUN_DIR=$(RUN_DIR) sh scripts/run.sh
 
-# The sustaining formulation on the reference vehicle and NEDC (configs/durability.ini): fuel
-# against the fuel cell's degradation with charge sustenance a constraint; about two minutes.
+# The sustaining formulation on the reference vehicle and NEDC
+# (configs/durability.ini, scripts/durability.sh): fuel against the fuel
+# cell's degradation with charge sustenance a constraint; about two minutes.
 DURABILITY_DIR ?= $(BUILD)/durability
-durability: all
-	@rm -rf $(DURABILITY_DIR)
-	$(PMOPT) optimize configs/durability.ini --out $(DURABILITY_DIR) --benchmarks
-	$(PMOPT) pick $(DURABILITY_DIR) --by sustaining --out $(DURABILITY_DIR)/picked.ini
-	@echo "report:               $(DURABILITY_DIR)/report.md"
+durability: deps all
+	@PMOPT=$(PMOPT) DURABILITY_DIR=$(DURABILITY_DIR) sh scripts/durability.sh
 
 # The suite with two other CPU-bound processes running (the load the tests
 # must stand): two busy loops, stopped when the suite ends either way.
@@ -249,58 +235,18 @@ test-loaded:
 	@sh -c 'while :; do :; done' & a=$$!; sh -c 'while :; do :; done' & b=$$!; \
 	  $(MAKE) test; rc=$$?; kill $$a $$b; exit $$rc
 
-# Drive patterns (README "Drive patterns"): classes from the training cycles,
-# one campaign per class on its training segments (seeded with the set tuned
-# on the NEDC alone, which gets the same budget), the multi-set header, and the
-# evaluation of both controllers and the DP per cycle, held-out cycles
-# included.  A reduced budget (three to four minutes on two cores); the README's
-# figures come from PATTERNS_BUDGET='--pop 100 --generations 100'.
-PATTERNS_DIR        ?= $(BUILD)/patterns
-PATTERNS_CYCLES_DIR ?= ../shared/cycles
-PATTERNS_TRAIN      ?= nedc_r83 udds hwfet us06 sc03 nycc japan_10_15
-PATTERNS_HELDOUT    ?= artemis_urban artemis_rural artemis_motorway130 artemis_motorway150 la92 \
-                       wltc_class3b wltc_class3_low wltc_class3b_medium wltc_class3b_high \
-                       wltc_class3_extrahigh
-PATTERNS_BUDGET     ?= --pop 24 --generations 12
-PATTERNS_OPTS       ?=
-PATTERNS_DP         ?= --dp-grid-bat 81 --dp-grid-sc 97
-pattern_csv = $(foreach c,$(1),$(PATTERNS_CYCLES_DIR)/$(c).csv)
-# The least-fuel charge-sustaining row, as 'make run' picks; where a run has
-# none (a short search, or a class whose load the fuel cell cannot carry),
-# the row of least SoC penalty, the nearest to it by the paper's own measure;
-# where a class's front is empty (no set keeps the SoCs in their windows on
-# its joined segments) the class keeps the set of the third argument.
-pattern_pick = echo "$(PMOPT) pick $(1) --by sustaining --out $(2)"; \
-  if ! $(PMOPT) pick $(1) --by sustaining --out $(2) > $(1)/pick.txt 2> $(1)/pick.err; then \
-    cat $(1)/pick.err; echo "  -> $(PMOPT) pick $(1) --by weights=0,1 (least SoC penalty)"; \
-    if ! $(PMOPT) pick $(1) --by weights=0,1 --out $(2) > $(1)/pick.txt 2> $(1)/pick.err; then \
-      cat $(1)/pick.err; [ -n "$(3)" ] || exit 1; \
-      echo "  -> no feasible set: the class keeps $(3)"; cp $(3) $(2); fi; fi
-patterns: all
-	@[ -d $(PATTERNS_CYCLES_DIR) ] || { echo "make patterns: no $(PATTERNS_CYCLES_DIR) (expected the shared cycles; PATTERNS_CYCLES_DIR=DIR names another place)"; exit 2; }
-	@rm -rf $(PATTERNS_DIR)
-	$(PMOPT) patterns $(call pattern_csv,$(PATTERNS_TRAIN)) --out $(PATTERNS_DIR) $(PATTERNS_OPTS) > $(PATTERNS_DIR).txt
-	@mv $(PATTERNS_DIR).txt $(PATTERNS_DIR)/patterns.txt && cat $(PATTERNS_DIR)/patterns.txt
-	$(PMOPT) optimize configs/reference.ini --out $(PATTERNS_DIR)/nedc $(PATTERNS_BUDGET) --quiet > $(PATTERNS_DIR)/nedc.txt
-	@$(call pattern_pick,$(PATTERNS_DIR)/nedc,$(PATTERNS_DIR)/nedc_only.ini,)
-	@set -e; k=$$(sed -n 's/^k=//p' $(PATTERNS_DIR)/patterns.txt); for c in $$(seq 1 $$k); do \
-	  run=$(PATTERNS_DIR)/class_$$c; \
-	  echo "$(PMOPT) optimize configs/reference.ini --cycle $(PATTERNS_DIR)/class_$$c.csv --out $$run --seed-params $(PATTERNS_DIR)/nedc_only.ini $(PATTERNS_BUDGET) --quiet"; \
-	  $(PMOPT) optimize configs/reference.ini --cycle $(PATTERNS_DIR)/class_$$c.csv --out $$run \
-	    --seed-params $(PATTERNS_DIR)/nedc_only.ini $(PATTERNS_BUDGET) --quiet > $$run.txt; \
-	  mv $$run.txt $$run/optimize.txt; \
-	  $(call pattern_pick,$$run,$$run/picked.ini,$(PATTERNS_DIR)/nedc_only.ini); \
-	done
-	$(PMOPT) codegen $(PATTERNS_DIR)/multiset.ini --out $(PATTERNS_DIR)/pm_multi_patterns.h --symbol pm_patterns
-	$(PMOPT) evaluate configs/reference.ini --params $(PATTERNS_DIR)/nedc_only.ini --params $(PATTERNS_DIR)/multiset.ini \
-	  --cycles $(call pattern_csv,$(PATTERNS_TRAIN) $(PATTERNS_HELDOUT)) $(PATTERNS_DP) --out $(PATTERNS_DIR)/evaluate \
-	  > $(PATTERNS_DIR)/evaluate.txt
-	@echo
-	@echo "== make patterns: done"
-	@echo "classes:        $(PATTERNS_DIR)/centroids.csv, windows.csv, features.png"
-	@echo "multi-set:      $(PATTERNS_DIR)/multiset.ini -> $(PATTERNS_DIR)/pm_multi_patterns.h"
-	@echo "evaluation:     $(PATTERNS_DIR)/evaluate/summary.md, evaluate.csv, gap.png"
-	@grep -E '^(train|heldout)_' $(PATTERNS_DIR)/evaluate.txt
+# Drive patterns (README "Drive patterns", scripts/patterns.sh): classes from
+# the training cycles, one campaign per class on its training segments
+# (seeded with the set tuned on the NEDC alone, which gets the same budget),
+# the multi-set header, and the evaluation of both controllers and the DP per
+# cycle, held-out cycles included.  A reduced budget (three to four minutes
+# on two cores); the README's figures come from PATTERNS_BUDGET='--pop 100
+# --generations 100'.  PATTERNS_CYCLES_DIR, PATTERNS_TRAIN, PATTERNS_HELDOUT,
+# PATTERNS_BUDGET, PATTERNS_OPTS and PATTERNS_DP given on the command line
+# reach the script.
+PATTERNS_DIR ?= $(BUILD)/patterns
+patterns: deps all
+	@PMOPT=$(PMOPT) PATTERNS_DIR=$(PATTERNS_DIR) sh scripts/patterns.sh
 
 asan:
 	$(MAKE) test BUILD=build/asan FUZZ_SMOKE= CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined'
@@ -309,9 +255,8 @@ asan:
 # with 2 threads) under valgrind memcheck, leaks counted as errors: about
 # half a minute.  Not part of 'make test' (valgrind and ASan exclude each
 # other).  Installs valgrind when it is missing.
-valgrind: $(PMOPT)
-	@command -v valgrind >/dev/null 2>&1 || { echo "valgrind: installing (apt-get)"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null; }
+valgrind: deps $(PMOPT)
+	@command -v valgrind >/dev/null 2>&1 || sh scripts/install-deps.sh valgrind
 	@sh tests/valgrind_campaign.sh $(PMOPT) $(BUILD)/valgrind
 
 clean:

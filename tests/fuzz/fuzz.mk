@@ -6,6 +6,7 @@
 #                          (FUZZ_PAR=2: two targets at a time)
 #   make fuzz-smoke        the same, a few seconds per target (make test)
 #   make fuzz-deps         install clang + libclang-rt-14-dev when missing
+#                          (scripts/install-deps.sh fuzz)
 #   make memcheck          a short campaign, pick, codegen, simulate and bad
 #                          inputs under valgrind memcheck (tests/fuzz/memcheck.sh)
 #
@@ -37,7 +38,6 @@ FUZZ_MAX_LEN ?= 16384
 FUZZ_DIR     ?= build/fuzz
 FUZZ_PAR     ?= 1
 FUZZ_NAMES   := cfg config cycle params front pick manifest rig scpi
-FUZZ_DEB     := clang libclang-rt-14-dev valgrind
 FUZZ_STAMP   := build/.fuzz-deps-ok
 
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined \
@@ -60,15 +60,12 @@ FUZZ_ENV     := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 
 .PHONY: fuzz fuzz-smoke fuzz-build fuzz-deps memcheck
 
+# The fuzzers compile the library's headers, which come with the base
+# packages: their install (the Makefile's DEPS_STAMP) comes first, and the
+# two apt-get runs never overlap.
 fuzz-deps: $(FUZZ_STAMP)
-$(FUZZ_STAMP):
-	@missing=""; for p in $(FUZZ_DEB); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "fuzz-deps: installing$$missing (apt-get)"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
-	fi
+$(FUZZ_STAMP): scripts/install-deps.sh | $(DEPS_STAMP)
+	@sh scripts/install-deps.sh fuzz
 	@mkdir -p $(@D) && touch $@
 
 $(FUZZ_DIR)/obj/controller/%.o: controller/%.c tests/fuzz/fuzz.mk | $(FUZZ_STAMP)

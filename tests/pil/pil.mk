@@ -45,17 +45,17 @@ $(PIL_DIR)/pil_set_f32.h: $(PIL_PARAMS) $(PMOPT)
 	@mkdir -p $(@D)
 	$(PMOPT) codegen $(PIL_PARAMS) --out $@ --symbol pil_set --real float
 
-$(PIL_DIR)/pil_double.elf: $(PIL_TGT_DEPS) $(PIL_DIR)/pil_set.h | $(DEPS_STAMP)
+$(PIL_DIR)/pil_double.elf: $(PIL_TGT_DEPS) $(PIL_DIR)/pil_set.h | $(NEED_DEPS)
 	$(CROSS_CC) $(PIL_TGT_CFLAGS) '-DPIL_PARAMS_HEADER="pil_set.h"' $(PIL_LDFLAGS) \
 	  $(PIL_TGT_SRC) $(PIL_CORE_SRC) -o $@
 
-$(PIL_DIR)/pil_float.elf: $(PIL_TGT_DEPS) $(PIL_DIR)/pil_set_f32.h | $(DEPS_STAMP)
+$(PIL_DIR)/pil_float.elf: $(PIL_TGT_DEPS) $(PIL_DIR)/pil_set_f32.h | $(NEED_DEPS)
 	$(CROSS_CC) $(PIL_TGT_CFLAGS) -DPM_REAL_FLOAT '-DPIL_PARAMS_HEADER="pil_set_f32.h"' \
 	  $(PIL_LDFLAGS) $(PIL_TGT_SRC) $(PIL_CORE_SRC) -o $@
 
 # The firmware core alone, for the size and stack figures (-fstack-usage
 # writes one .su file per object next to it).
-$(PIL_DIR)/core-%/stamp: $(PIL_CORE_SRC) $(wildcard controller/*.h) tests/pil/pil.mk | $(DEPS_STAMP)
+$(PIL_DIR)/core-%/stamp: $(PIL_CORE_SRC) $(wildcard controller/*.h) tests/pil/pil.mk | $(NEED_DEPS)
 	@mkdir -p $(@D)
 	@set -e; for f in $(PIL_CORE_SRC); do \
 	  $(CROSS_CC) $(CROSS_FLAGS) $(CROSS_WARN) -DPM_FIRMWARE_ONLY $(if $(filter float,$*),-DPM_REAL_FLOAT) \
