@@ -13,10 +13,9 @@
  *      file's bytes, and a failure without one);
  *   3. scripts/durability.sh: the sustaining formulation's pick is the
  *      least-fuel row, the report is where its last line says;
- *   4. scripts/patterns.sh on three made-up cycles (stop-and-go, cruise,
- *      mixed): one class per kind, a picked set per class, the multi-set
- *      header, the evaluation's lines for every cycle; and a missing cycle
- *      directory exits 2 with one line;
+ *   4. scripts/patterns.sh without its cycles exits 2 with one line and
+ *      writes nothing (test_patterns.c runs the whole pipeline, 'make
+ *      patterns', at a tiny budget);
  *   5. scripts/install-deps.sh against stand-in dpkg-query, apt-get and id:
  *      nothing installed when nothing is missing, the missing packages
  *      installed as root, one line naming them and exit 1 when not root;
@@ -54,23 +53,6 @@ static double short_trip(double t)
 {
     double s = sin(3.14159265358979 * (t - 10.0) / 60.0);
     return t < 10.0 || t >= 190.0 ? 0.0 : 12.0 * s * s;
-}
-
-static double stop_go(double t)
-{
-    double v = 8.0 * sin(3.14159265358979 * t / 30.0);
-    return t < 300.0 && v > 0.0 ? v : 0.0;
-}
-
-static double cruise(double t)
-{
-    return t < 280.0 ? fmin(15.0, t / 2.0) : fmax(0.0, 15.0 - (t - 280.0));
-}
-
-static double mixed(double t)
-{
-    return t < 150.0 ? stop_go(t) : t < 260.0 ? fmin(15.0, (t - 150.0) / 2.0)
-                                              : fmax(0.0, 15.0 - (t - 260.0));
 }
 
 /* Runs "ENV sh SCRIPT ARGS" from the repository root, output captured. */
@@ -260,53 +242,19 @@ static void durability_script_picks_the_least_fuel(void **state)
 
 /* ---- 4. make patterns' script ---- */
 
-static size_t count_prefix(const char *text, const char *prefix)
-{
-    size_t n = 0, pl = strlen(prefix);
-    for (const char *p = text; p != NULL && *p != '\0'; p = strchr(p, '\n'), p = p ? p + 1 : p) {
-        n += strncmp(p, prefix, pl) == 0;
-    }
-    return n;
-}
-
-static void patterns_script_builds_the_multiset(void **state)
+static void patterns_script_needs_its_cycles(void **state)
 {
     (void)state;
     static run_result r;
-    char env[3000], dir[800], path[1000];
-    snprintf(dir, sizeof dir, "%s/patterns", g_dir);
-    snprintf(env, sizeof env,
-             "PATTERNS_DIR='%s' PATTERNS_CYCLES_DIR='%s' PATTERNS_TRAIN='stopgo cruise' "
-             "PATTERNS_HELDOUT='mixed' PATTERNS_BUDGET='--pop 4 --generations 1 --threads 2' "
-             "PATTERNS_OPTS='--k 2 --window-s 60' PATTERNS_DP='--dp-grid-bat 21 --dp-grid-sc 21'",
-             dir, g_dir);
-    run_script(env, "scripts/patterns.sh", &r);
-    if (r.rc != 0) {
-        fail_msg("patterns.sh: exit %d: %s\n%s", r.rc, r.err, r.out);
-    }
-    assert_true(has_line(r.out, "== make patterns: done"));
-    /* one class per kind of driving: 5 windows of 60 s each */
-    assert_true(value_of(r.out, "k") == 2.0);
-    assert_true(value_of(r.out, "class_1_windows") == 5.0);
-    assert_true(value_of(r.out, "class_2_windows") == 5.0);
-    for (int c = 1; c <= 2; ++c) {
-        snprintf(path, sizeof path, "%s/class_%d/picked.ini", dir, c);
-        assert_true(exists(path));
-    }
-    snprintf(path, sizeof path, "%s/pm_multi_patterns.h", dir);
-    assert_true(exists(path));
-    static char ev[TEST_OUT_CAP];
-    snprintf(path, sizeof path, "%s/evaluate.txt", dir);
-    read_into(path, ev, sizeof ev);
-    assert_int_equal(count_prefix(ev, "cycle="), 3);
-    assert_int_equal(count_prefix(ev, "cycle=mixed.csv role=held-out"), 1);
-    assert_true(value_of(r.out, "heldout_multiset_cycles") == 1.0);
-    /* no cycles: exit 2, one line */
+    char env[2000];
     snprintf(env, sizeof env, "PATTERNS_DIR='%s/p2' PATTERNS_CYCLES_DIR='%s/none'", g_dir, g_dir);
     run_script(env, "scripts/patterns.sh", &r);
     assert_int_equal(r.rc, 2);
     assert_int_equal(count_lines(r.err), 1);
     assert_non_null(strstr(r.err, "/none (expected the shared cycles"));
+    char path[900];
+    snprintf(path, sizeof path, "%s/p2", g_dir);
+    assert_false(exists(path));
 }
 
 /* ---- 5. the dependency step ---- */
@@ -439,9 +387,6 @@ static int setup(void **state)
         return -1;
     }
     write_cycle("short", short_trip, 240);
-    write_cycle("stopgo", stop_go, 300);
-    write_cycle("cruise", cruise, 300);
-    write_cycle("mixed", mixed, 300);
     return 0;
 }
 
@@ -457,7 +402,7 @@ int main(void)
         cmocka_unit_test(run_script_picks_and_reports),
         cmocka_unit_test(pick_rule_three_cases),
         cmocka_unit_test(durability_script_picks_the_least_fuel),
-        cmocka_unit_test(patterns_script_builds_the_multiset),
+        cmocka_unit_test(patterns_script_needs_its_cycles),
         cmocka_unit_test(install_deps_script),
         cmocka_unit_test(makefile_installs_before_compiling),
     };
