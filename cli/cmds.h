@@ -33,6 +33,7 @@ extern const pmopt_cli_command pmopt_cmd_dp;
 extern const pmopt_cli_command pmopt_cmd_ecms;
 extern const pmopt_cli_command pmopt_cmd_patterns;
 extern const pmopt_cli_command pmopt_cmd_evaluate;
+extern const pmopt_cli_command pmopt_cmd_help;
 
 /* Every command, in the order 'pmopt --help' lists them; '*n' their count. */
 const pmopt_cli_command *const *pmopt_cli_commands(size_t *n);

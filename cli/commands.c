@@ -1,21 +1,23 @@
 /*
  * commands.c -- the pmopt program: the list of its commands (one option
  * table and run function per cli/cmd_*.c), the dispatch on argv[1], and
- * 'pmopt help': the program's and each command's help, manual page (roff)
- * and Markdown page, all generated from the tables (cli_options.h).
+ * 'pmopt help' (a command of its own table): the program's and each
+ * command's help, manual page (roff) and Markdown page, all generated from
+ * the tables (cli_options.h).
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli_options.h"
+#include "cli_util.h"
 #include "cmds.h"
 
 static const pmopt_cli_command *const commands[] = {
     &pmopt_cmd_demand,   &pmopt_cmd_verify,   &pmopt_cmd_simulate, &pmopt_cmd_optimize,
     &pmopt_cmd_pick,     &pmopt_cmd_sweep,    &pmopt_cmd_study,    &pmopt_cmd_emulate,
     &pmopt_cmd_rigsim,   &pmopt_cmd_dp,       &pmopt_cmd_ecms,     &pmopt_cmd_patterns,
-    &pmopt_cmd_evaluate, &pmopt_cmd_codegen,  &pmopt_cmd_testproblem,
+    &pmopt_cmd_evaluate, &pmopt_cmd_codegen,  &pmopt_cmd_testproblem, &pmopt_cmd_help,
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
@@ -35,10 +37,27 @@ const pmopt_cli_command *pmopt_cli_command_find(const char *name)
     return NULL;
 }
 
-typedef enum help_form { HELP_TEXT, HELP_MAN, HELP_MARKDOWN } help_form;
+typedef struct help_args {
+    const char *name; /* COMMAND, NULL: the program */
+    bool man, markdown;
+} help_args;
 
-/* One command's page in 'form', with the defaults its init gives. */
-static int command_page(const pmopt_cli_command *cmd, help_form form)
+static const char *command_at(size_t i)
+{
+    return i < N_COMMANDS ? commands[i]->name : NULL;
+}
+
+static const pmopt_cli_option help_table[] = {
+    {.name = "COMMAND", .type = PMOPT_OPT_ENUM, .offset = offsetof(help_args, name),
+     .choice_at = command_at, .help = "the command (without it: the program)"},
+    {.name = "--man", .type = PMOPT_OPT_FLAG, .offset = offsetof(help_args, man),
+     .help = "the manual page (roff, man(7), section 1) instead of the help"},
+    {.name = "--markdown", .type = PMOPT_OPT_FLAG, .offset = offsetof(help_args, markdown),
+     .help = "the Markdown page instead of the help"},
+};
+
+/* One command's page, with the defaults its init gives. */
+static int command_page(const pmopt_cli_command *cmd, const help_args *a)
 {
     void *args = calloc(1, cmd->args_size);
     if (args == NULL) {
@@ -48,46 +67,40 @@ static int command_page(const pmopt_cli_command *cmd, help_form form)
     if (cmd->init != NULL) {
         cmd->init(args);
     }
-    bool ok = form == HELP_MAN        ? pmopt_cli_man(stdout, cmd, args)
-              : form == HELP_MARKDOWN ? pmopt_cli_markdown(stdout, cmd, args)
-                                      : pmopt_cli_help(stdout, cmd, args);
+    bool ok = a->man        ? pmopt_cli_man(stdout, cmd, args)
+              : a->markdown ? pmopt_cli_markdown(stdout, cmd, args)
+                            : pmopt_cli_help(stdout, cmd, args);
     free(args);
     return ok ? PMOPT_EXIT_OK : PMOPT_EXIT_FAIL;
 }
 
-/* 'pmopt help [--man | --markdown] [COMMAND]'. */
-static int help_main(int argc, char **argv)
+static int help_run(void *p)
 {
-    help_form form = HELP_TEXT;
-    const char *name = NULL;
-    for (int i = 2; i < argc; ++i) {
-        if (strcmp(argv[i], "--man") == 0) {
-            form = HELP_MAN;
-        } else if (strcmp(argv[i], "--markdown") == 0) {
-            form = HELP_MARKDOWN;
-        } else if (argv[i][0] == '-' || name != NULL) {
-            fprintf(stderr, "pmopt help: unexpected argument '%s' (expected [--man | --markdown] "
-                            "[COMMAND])\n",
-                    argv[i]);
-            return PMOPT_EXIT_INPUT;
-        } else {
-            name = argv[i];
-        }
+    const help_args *a = p;
+    if (a->man && a->markdown) {
+        return pmopt_cli_usage_error("help", "--man and --markdown exclude each other");
     }
-    if (name == NULL) {
-        bool ok = form == HELP_MAN        ? pmopt_cli_program_man(stdout, commands, N_COMMANDS)
-                  : form == HELP_MARKDOWN ? pmopt_cli_program_markdown(stdout, commands,
-                                                                       N_COMMANDS)
-                                          : pmopt_cli_program_help(stdout, commands, N_COMMANDS);
+    if (a->name == NULL) {
+        bool ok = a->man        ? pmopt_cli_program_man(stdout, commands, N_COMMANDS)
+                  : a->markdown ? pmopt_cli_program_markdown(stdout, commands, N_COMMANDS)
+                                : pmopt_cli_program_help(stdout, commands, N_COMMANDS);
         return ok ? PMOPT_EXIT_OK : PMOPT_EXIT_FAIL;
     }
-    const pmopt_cli_command *cmd = pmopt_cli_command_find(name);
-    if (cmd == NULL) {
-        fprintf(stderr, "pmopt help: unknown command '%s' (try 'pmopt --help')\n", name);
-        return PMOPT_EXIT_INPUT;
-    }
-    return command_page(cmd, form);
+    return command_page(pmopt_cli_command_find(a->name), a);
 }
+
+const pmopt_cli_command pmopt_cmd_help = {
+    .name = "help",
+    .summary = "the help, manual page or Markdown page of a command or of the program",
+    PMOPT_CLI_TABLE(help_table),
+    .description = "Writes what 'pmopt COMMAND --help' shows, or the same as a manual page or a "
+                   "Markdown page, from the command's option table; without COMMAND, the "
+                   "program's page.",
+    .output = "The page on stdout.",
+    .exit_status = "0 written, 1 the output could not be written, 2 bad input.",
+    .args_size = sizeof(help_args),
+    .run = help_run,
+};
 
 int pmopt_cli_main(int argc, char **argv)
 {
@@ -95,9 +108,9 @@ int pmopt_cli_main(int argc, char **argv)
         pmopt_cli_program_help(stderr, commands, N_COMMANDS);
         return PMOPT_EXIT_INPUT;
     }
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-        strcmp(argv[1], "help") == 0) {
-        return help_main(argc, argv);
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        return pmopt_cli_program_help(stdout, commands, N_COMMANDS) ? PMOPT_EXIT_OK
+                                                                     : PMOPT_EXIT_FAIL;
     }
     if (strcmp(argv[1], "--version") == 0) {
         printf("pmopt %s\n", PMOPT_VERSION);
