@@ -66,6 +66,15 @@ static void run_script(const char *env, const char *script_args, run_result *r)
     read_into(err, r->err, sizeof r->err);
 }
 
+/* run_script that must succeed. */
+static void must_run(const char *env, const char *script, run_result *r)
+{
+    run_script(env, script, r);
+    if (r->rc != 0) {
+        fail_msg("%s: exit %d: %s", script, r->rc, r->err);
+    }
+}
+
 /* The row number of front.csv of 'run' whose column 'col' is least (the
  * first such row: ties go to the lower row). */
 static long least_row(const char *run, const char *col)
@@ -127,10 +136,7 @@ static void run_script_picks_and_reports(void **state)
              "RUN_DIR='%s' RUN_OPTS='--cycle %s/short.csv --set objective.sustain_tol_kJ=1e6' "
              "RUN_BUDGET='--pop 4 --generations 1 --threads 2 --quiet'",
              run, g_dir);
-    run_script(env, "scripts/run.sh", &r);
-    if (r.rc != 0) {
-        fail_msg("run.sh: exit %d: %s", r.rc, r.err);
-    }
+    must_run(env, "scripts/run.sh", &r);
     static const char *const tails[] = {"front (CSV):          %s/front.csv",
                                         "report:               %s/report.md",
                                         "generated C header:   %s/pm_params_picked.h",
@@ -228,10 +234,7 @@ static void durability_script_picks_the_least_fuel(void **state)
              "DURABILITY_DIR='%s' DURABILITY_OPTS='--cycle %s/short.csv --set "
              "objective.sustain_tol_kJ=1e6 --pop 4 --generations 1 --threads 2 --quiet'",
              run, g_dir);
-    run_script(env, "scripts/durability.sh", &r);
-    if (r.rc != 0) {
-        fail_msg("durability.sh: exit %d: %s", r.rc, r.err);
-    }
+    must_run(env, "scripts/durability.sh", &r);
     snprintf(line, sizeof line, "report:               %s/report.md\n", run);
     size_t n = strlen(r.out), m = strlen(line);
     assert_true(n >= m && strcmp(r.out + n - m, line) == 0);
