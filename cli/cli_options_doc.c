@@ -356,7 +356,8 @@ static void put_entry(const doc *d, const pmopt_cli_option *o, const void *defau
 /* ---- synopsis ---- */
 
 /* The synopsis' word for 'o': "CONFIG", "[CONFIG]", "CYCLE.csv...",
- * "--out DIR", "[--grid-bat N]", "[--set SECTION.KEY=VALUE]...". */
+ * "--out DIR", "[--grid-bat N]", "[--set SECTION.KEY=VALUE]...",
+ * "--params FILE [--params FILE]...". */
 static void synopsis_word(const pmopt_cli_option *o, char *buf, size_t cap)
 {
     char tag[200];
@@ -364,13 +365,17 @@ static void synopsis_word(const pmopt_cli_option *o, char *buf, size_t cap)
     bool required = (o->flags & PMOPT_OPT_REQUIRED) != 0u;
     bool repeat = opt && (o->flags & PMOPT_OPT_REPEAT) != 0u;
     tag_of(o, tag, sizeof tag);
-    snprintf(buf, cap, "%s%s%s%s", required ? "" : "[", tag, required ? "" : "]",
-             repeat ? "..." : "");
+    if (repeat && required) {
+        snprintf(buf, cap, "%s [%s]...", tag, tag);
+    } else {
+        snprintf(buf, cap, "%s%s%s%s", required ? "" : "[", tag, required ? "" : "]",
+                 repeat ? "..." : "");
+    }
 }
 
 static void put_synopsis(const doc *d, const pmopt_cli_command *cmd)
 {
-    char word[260];
+    char word[420];
     if (d->style == DOC_MAN) {
         fprintf(d->fp, ".SH SYNOPSIS\n\\fBpmopt %s\\fR", cmd->name);
         for (size_t i = 0; i < cmd->n_options; ++i) {
