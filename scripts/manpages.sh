@@ -1,46 +1,16 @@
 #!/bin/sh
 # manpages.sh PMOPT OUTDIR -- writes OUTDIR/pmopt.1 and OUTDIR/pmopt-COMMAND.1
-# for every command 'PMOPT --help' lists, from the program's own help text:
-# the usage lines become SYNOPSIS, the rest DESCRIPTION (as printed).  The
-# same program gives the same pages (no dates).  Each page is written to a
-# temporary name and renamed.
+# for every command 'PMOPT --help' lists, each rendered by the program from
+# its option table ('pmopt help --man [COMMAND]'): the same program gives
+# the same pages.  Each page is written to a temporary name and renamed.
 set -eu
 pmopt=$1
 out=$2
 mkdir -p "$out"
-version=$("$pmopt" --version | sed 's/^pmopt //')
-
-# roff-safe text: backslashes doubled, a leading '.' or "'" protected
-roff() {
-  sed -e 's/\\/\\e/g' -e "s/^\\([.']\\)/\\\\\\&\\1/"
-}
-
-page() { # NAME TITLE HELP-FILE
-  name=$1 title=$2 help=$3
-  tmp="$out/$name.1.tmp"
-  {
-    printf '.TH %s 1 "" "pmopt %s" "pmopt manual"\n' "$(echo "$name" | tr a-z A-Z)" "$version"
-    printf '.SH NAME\n%s \\- %s\n' "$name" "$title"
-    printf '.SH SYNOPSIS\n.nf\n'
-    sed -n '/^usage:/,/^$/p' "$help" | sed -e 's/^usage: //' -e 's/^ *//' -e '/^$/d' | roff
-    printf '.fi\n.SH DESCRIPTION\n.nf\n'
-    sed '1,/^$/d' "$help" | roff
-    printf '.fi\n.SH SEE ALSO\n'
-    if [ "$name" = pmopt ]; then
-      printf 'pmopt-COMMAND(1) for each command; README.md of the pmopt sources\n'
-    else
-      printf 'pmopt(1)\n'
-    fi
-  } > "$tmp"
-  mv "$tmp" "$out/$name.1"
-}
-
-help="$out/.help.txt"
-"$pmopt" --help > "$help"
-page pmopt "power management design for a fuel-cell, battery and supercapacitor vehicle" "$help"
-sed -n '/^commands:/,/^$/p' "$help" | sed '1d;/^$/d' | while read -r cmd summary; do
-  "$pmopt" "$cmd" --help > "$help.$cmd"
-  page "pmopt-$cmd" "$summary" "$help.$cmd"
-  rm -f "$help.$cmd"
-done
-rm -f "$help"
+"$pmopt" help --man > "$out/pmopt.1.tmp"
+mv "$out/pmopt.1.tmp" "$out/pmopt.1"
+"$pmopt" --help | sed -n '/^Commands:/,/^$/p' | awk '/^  [a-z]/ { print $1 }' |
+  while read -r cmd; do
+    "$pmopt" help --man "$cmd" > "$out/pmopt-$cmd.1.tmp"
+    mv "$out/pmopt-$cmd.1.tmp" "$out/pmopt-$cmd.1"
+  done

@@ -767,7 +767,7 @@ static void bad_input_exits_2_and_writes_nothing(void **state)
         const char *needle;
     } cases[] = {
         {"", "fmu %s --out %s", "bad_set.ini:"},
-        {"", "fmu configs/nonoptimal.ini --out %s --fmi 4", "--fmi '4' (expected 2 or 3)"},
+        {"", "fmu configs/nonoptimal.ini --out %s --fmi 4", "--fmi: '4' (expected 2 or 3)"},
         {"", "fmu configs/nonoptimal.ini --out %s --real half", "expected double or float"},
         {"", "fmu configs/nonoptimal.ini --out %s.zip", "expected a file name ending in .fmu"},
         {"CC=/nonexistent/cc", "fmu configs/nonoptimal.ini --out %s", "no C compiler"},

@@ -83,14 +83,14 @@ static void installs_and_a_program_builds_against_it(void **state)
         }
     }
     /* one page per command, each rendered with its synopsis */
-    assert_int_equal(sh("'%s/bin/pmopt' --help | sed -n '/^commands:/,/^$/p' | sed '1d;/^$/d' | "
-                        "while read -r c rest; do [ -f '%s/share/man/man1/pmopt-'$c.1 ] || exit 1; "
-                        "done",
+    assert_int_equal(sh("'%s/bin/pmopt' --help | sed -n '/^Commands:/,/^$/p' | "
+                        "awk '/^  [a-z]/ { print $1 }' | while read -r c; do "
+                        "[ -f '%s/share/man/man1/pmopt-'$c.1 ] || exit 1; done",
                         root, root),
                      0);
     if (have_tool("man")) {
         assert_int_equal(sh("MANWIDTH=100 man -l '%s/share/man/man1/pmopt-fmu.1' 2> /dev/null | "
-                            "grep -q 'pmopt fmu PARAMS.ini --out NAME.fmu'",
+                            "grep -q 'co-simulation FMU (FMI 2.0 / 3.0)'",
                             root),
                          0);
     }

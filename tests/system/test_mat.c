@@ -116,7 +116,7 @@ static void bad_input_is_one_line_and_writes_nothing(void **state)
     run_pmopt_in(g_dir, "", args, &r);
     assert_int_equal(r.rc, 2);
     assert_int_equal(count_lines(r.err), 1);
-    assert_non_null(strstr(r.err, "--format 'xml' (expected csv or mat)"));
+    assert_non_null(strstr(r.err, "--format: 'xml' (expected csv or mat)"));
     assert_false(exists(out));
     run_pmopt_in(g_dir, "", "simulate configs/reference.ini --format mat", &r);
     assert_int_equal(r.rc, 2);
