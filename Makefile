@@ -67,7 +67,7 @@ BENCHES   := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 PMOPT     := $(BUILD)/pmopt
 
 .SECONDARY:
-.PHONY: durability test-loaded all deps test bench run asan valgrind clean cross layers patterns
+.PHONY: durability test-loaded all deps test bench run asan valgrind clean cross layers patterns golden
 
 all: deps $(PMOPT) $(TESTS) $(BENCHES)
 
@@ -243,6 +243,12 @@ durability: all
 	$(PMOPT) optimize configs/durability.ini --out $(DURABILITY_DIR) --benchmarks
 	$(PMOPT) pick $(DURABILITY_DIR) --by sustaining --out $(DURABILITY_DIR)/picked.ini
 	@echo "report:               $(DURABILITY_DIR)/report.md"
+
+# Regenerates tests/golden/expected/, the outputs tests/system/test_golden.c
+# compares byte for byte (tests/golden/golden.sh says what runs and what is
+# masked): only for an intentional output change, committed with the reason.
+golden: all
+	sh tests/golden/golden.sh $(PMOPT) tests/golden/expected
 
 # The suite with two other CPU-bound processes running (the load the tests
 # must stand): two busy loops, stopped when the suite ends either way.

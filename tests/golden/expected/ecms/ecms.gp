@@ -1,0 +1,27 @@
+# ecms: written by pmopt; re-run with 'gnuplot ecms.gp' in this directory
+set terminal pngcairo size 1100,900
+set output 'ecms.png'
+set datafile separator ','
+set grid
+set multiplot layout 3,1 title 'ECMS: fast and dynamic plant' noenhanced
+set ylabel 'SoC_b [-]'
+plot 'trace.csv' using 1:7 with lines title 'fast plant', '' using 1:11 with lines title 'dynamic plant'
+set ylabel 'SoC_{sc} [-]'
+plot 'trace.csv' using 1:8 with lines title 'fast plant', '' using 1:12 with lines title 'dynamic plant'
+set ylabel 'P_{FC} [kW]'
+set xlabel 'time [s]'
+plot 'trace.csv' using 1:($9/1000) with lines title 'fast plant', '' using 1:($13/1000) with lines title 'dynamic plant'
+unset multiplot
+set terminal svg size 1100,900
+set output 'ecms.svg'
+set datafile separator ','
+set grid
+set multiplot layout 3,1 title 'ECMS: fast and dynamic plant' noenhanced
+set ylabel 'SoC_b [-]'
+plot 'trace.csv' using 1:7 with lines title 'fast plant', '' using 1:11 with lines title 'dynamic plant'
+set ylabel 'SoC_{sc} [-]'
+plot 'trace.csv' using 1:8 with lines title 'fast plant', '' using 1:12 with lines title 'dynamic plant'
+set ylabel 'P_{FC} [kW]'
+set xlabel 'time [s]'
+plot 'trace.csv' using 1:($9/1000) with lines title 'fast plant', '' using 1:($13/1000) with lines title 'dynamic plant'
+unset multiplot
