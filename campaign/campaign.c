@@ -292,6 +292,18 @@ void campaign_params(const campaign *c, const double *x, design *d)
     design_from_vector(d, full);
 }
 
+cb_quantity campaign_f1_quantity(const campaign *c)
+{
+    return c->f1 == CAMPAIGN_F1_H2 ? CB_H2_G : c->f1 == CAMPAIGN_F1_J_FC ? CB_J_FC_KJ : CB_FUEL_KJ;
+}
+
+double campaign_bl_f1(const campaign *c, const bl_run_result *r)
+{
+    return c->f1 == CAMPAIGN_F1_H2     ? r->h2_kg * 1e3
+           : c->f1 == CAMPAIGN_F1_J_FC ? r->j_fc_J / PMO_J_PER_KJ
+                                       : r->fuel_J / PMO_J_PER_KJ;
+}
+
 void campaign_objectives_of(const campaign *c, const sim_result *r, double *f)
 {
     switch (c->f1) {

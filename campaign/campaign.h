@@ -73,6 +73,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "baselines.h"
+#include "charge_balance.h"
 #include "config.h"
 #include "nsga2.h"
 #include "pm.h"
@@ -148,6 +150,14 @@ void campaign_params(const campaign *c, const double *x, design *d);
  * f2_bat_wear_pct / f2_i_bat_rms_A, f3_i_bat_rms_A; g_...). */
 const char *campaign_obj_name(const campaign *c, size_t k);
 const char *campaign_con_name(const campaign *c, size_t k);
+
+/* The charge-balance quantity (charge_balance.h) of the campaign's f1:
+ * CB_FUEL_KJ, CB_H2_G or CB_J_FC_KJ. */
+cb_quantity campaign_f1_quantity(const campaign *c);
+
+/* A baseline run's (baselines.h) value in f1's units: the fuel's energy
+ * [kJ], the hydrogen [g] or J_FC [kJ]. */
+double campaign_bl_f1(const campaign *c, const bl_run_result *r);
 
 /* The objectives of a finished run as the campaign counts them. */
 void campaign_objectives_of(const campaign *c, const sim_result *r, double *f);

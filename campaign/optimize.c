@@ -21,8 +21,10 @@
 #include "ecms.h"
 #include "front_io.h"
 #include "manifest.h"
-#include "optimize_internal.h"
+#include "front.h"
+#include "optimize_report.h"
 #include "pick.h"
+#include "seeds.h"
 #include "pmo_io.h"
 #include "pmo_util.h"
 #include "pmo_version.h"
@@ -202,271 +204,7 @@ static pmo_status check_resume(const char *man_path, const run_manifest *mc,
     return PMO_OK;
 }
 
-/* ---- the front ---- */
-
-static int front_row_cmp(const void *a, const void *b)
-{
-    const front_row *p = a, *q = b;
-    for (size_t k = 0; k < CAMPAIGN_MAX_OBJ; ++k) {
-        if (p->f[k] < q->f[k]) {
-            return -1;
-        }
-        if (p->f[k] > q->f[k]) {
-            return 1;
-        }
-    }
-    return (p->pop_index > q->pop_index) - (p->pop_index < q->pop_index);
-}
-
-/* The front of the final population: feasible, first rank, sorted by f,
- * with the constraint values the population kept. */
-static pmo_status front_collect(const nsga2_run *run, const campaign *c, optimize_front *out,
-                                pmo_err *err)
-{
-    size_t N = nsga2_pop_size(run);
-    size_t *idx = malloc(N * sizeof *idx);
-    front_row *rows = calloc(N, sizeof *rows);
-    if (idx == NULL || rows == NULL) {
-        free(idx);
-        free(rows);
-        return pmo_fail(err, PMO_ERR_NOMEM, "front: out of memory");
-    }
-    size_t n = nsga2_front(run, idx);
-    const double *x = nsga2_pop_x(run);
-    const double *f = nsga2_pop_f(run);
-    const double *g = nsga2_pop_g(run);
-    for (size_t r = 0; r < n; ++r) {
-        size_t i = idx[r];
-        front_row *fr = &rows[r];
-        fr->pop_index = i;
-        design d;
-        campaign_params(c, x + i * c->vars.n_free, &d);
-        design_to_vector(&d, fr->x);
-        for (size_t k = 0; k < CAMPAIGN_MAX_OBJ; ++k) {
-            fr->f[k] = k < c->n_obj ? f[i * c->n_obj + k] : 0.0;
-            fr->dyn[k] = NAN;
-        }
-        for (size_t k = 0; k < CAMPAIGN_MAX_CON; ++k) {
-            fr->g[k] = k < c->n_con ? g[i * c->n_con + k] : 0.0;
-        }
-    }
-    free(idx);
-    qsort(rows, n, sizeof *rows, front_row_cmp);
-    out->rows = rows;
-    out->n_rows = n;
-    return PMO_OK;
-}
-
-const char *front_extra_name(const campaign *c, front_extra k)
-{
-    static const char *const names[FX_N] = {
-        "de_store_kJ",     "de_bat_kJ",          "de_sc_kJ",           "f1_sustain_kJ",
-        "f1_sustain_each_kJ", "fuel_kJ",         "h2_g",               "j_fc_kJ",
-        "fuel_sustain_kJ", "fuel_sustain_each_kJ", "e_total_kJ",       "e_loss_bat_kJ",
-        "e_loss_sc_kJ",    "e_loss_sc_leak_kJ",  "fc_degradation_pct", "bat_wear_pct",
-        "i_bat_rms_A"};
-    if (k == FX_F1_SUSTAIN && c->f1 == CAMPAIGN_F1_H2) {
-        return "f1_sustain_g";
-    }
-    if (k == FX_F1_SUSTAIN_EACH && c->f1 == CAMPAIGN_F1_H2) {
-        return "f1_sustain_each_g";
-    }
-    return k < FX_N ? names[k] : NULL;
-}
-
-/* The charge-balance quantity of the campaign's f1. */
-static cb_quantity f1_quantity_of(const campaign *c)
-{
-    return c->f1 == CAMPAIGN_F1_H2 ? CB_H2_G : c->f1 == CAMPAIGN_F1_J_FC ? CB_J_FC_KJ : CB_FUEL_KJ;
-}
-
-/* Every row's full account: one fast run each with the loss detail and the
- * aging counters, in parallel.  A run that fails leaves NaN (it succeeded
- * in the search, so it does not). */
-static void front_account(front_row *rows, size_t n_rows, campaign *c, const charge_balance *cb,
-                          size_t n_threads)
-{
-    sim_setup full = c->setup;
-    full.skip_energy_detail = false;
-    full.aging = true;
-    const cb_fit *f1_fit = &cb->fit[f1_quantity_of(c)];
-    const cb_fit *fuel_fit = &cb->fit[CB_FUEL_KJ];
-    const cb_fit_each *f1_fe = &cb->fit_each[f1_quantity_of(c)];
-    const cb_fit_each *fuel_fe = &cb->fit_each[CB_FUEL_KJ];
-    const bool each = cb->have_each;
-#pragma omp parallel for schedule(dynamic, 1) num_threads((int)n_threads)
-    for (size_t r = 0; r < n_rows; ++r) {
-        front_row *fr = &rows[r];
-        design d = c->base;
-        design_from_vector(&d, fr->x);
-        sim_result res;
-        pmo_err err;
-        size_t t = (size_t)omp_get_thread_num();
-        if (sim_run(&full, &d, PLANT_FIDELITY_FAST, &c->ws[t], NULL, NULL, &res, &err) != PMO_OK) {
-            for (size_t k = 0; k < FX_N; ++k) {
-                fr->extra[k] = NAN;
-            }
-            continue;
-        }
-        double de_kJ = res.de_store_J / PMO_J_PER_KJ;
-        double *e = fr->extra;
-        e[FX_DE_STORE_KJ] = de_kJ;
-        e[FX_DE_BAT_KJ] = res.de_bat_J / PMO_J_PER_KJ;
-        e[FX_DE_SC_KJ] = res.de_sc_J / PMO_J_PER_KJ;
-        e[FX_FUEL_KJ] = res.fuel_J / PMO_J_PER_KJ;
-        e[FX_F1_SUSTAIN] = cb_sustain(f1_fit, fr->f[0], de_kJ);
-        e[FX_F1_SUSTAIN_EACH] =
-            each ? cb_sustain_each(f1_fe, fr->f[0], e[FX_DE_BAT_KJ], e[FX_DE_SC_KJ]) : NAN;
-        e[FX_FUEL_KJ] = res.fuel_J / PMO_J_PER_KJ;
-        e[FX_H2_G] = res.h2_kg * 1e3;
-        e[FX_J_FC_KJ] = res.j_fc_J / PMO_J_PER_KJ;
-        e[FX_FUEL_SUSTAIN_KJ] = cb_sustain(fuel_fit, e[FX_FUEL_KJ], de_kJ);
-        e[FX_FUEL_SUSTAIN_EACH_KJ] =
-            each ? cb_sustain_each(fuel_fe, e[FX_FUEL_KJ], e[FX_DE_BAT_KJ], e[FX_DE_SC_KJ]) : NAN;
-        e[FX_E_TOTAL_KJ] = res.e_total_J / PMO_J_PER_KJ;
-        e[FX_E_LOSS_BAT_KJ] = res.e_loss_bat_J / PMO_J_PER_KJ;
-        e[FX_E_LOSS_SC_KJ] = res.e_loss_sc_J / PMO_J_PER_KJ;
-        e[FX_E_LOSS_SC_LEAK_KJ] = res.e_loss_sc_leak_J / PMO_J_PER_KJ;
-        e[FX_FC_DEGRADATION_PCT] = res.fc_degradation_pct;
-        e[FX_BAT_WEAR_PCT] = res.bat_wear_pct;
-        e[FX_I_BAT_RMS_A] = res.i_bat_rms_A;
-        memcpy(fr->mode_samples, res.mode_samples, sizeof fr->mode_samples);
-    }
-}
-
-/* The rows as an in-memory front.csv table (for pick's rules and the
- * writer).  'values' holds n_rows x (1 + DESIGN_N_VEC + n_obj + n_con +
- * n_obj + FX_N) doubles. */
-static void front_to_table(const optimize_front *fr, const campaign *c, pmopt_front *t,
-                           double *values)
-{
-    memset(t->names, 0, sizeof t->names);
-    size_t col = 0;
-    snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "row");
-    for (size_t k = 0; k < DESIGN_N_VEC; ++k) {
-        snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "%s", design_field_name(k));
-    }
-    for (size_t k = 0; k < c->n_obj; ++k) {
-        snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "%s", campaign_obj_name(c, k));
-    }
-    for (size_t k = 0; k < c->n_con; ++k) {
-        snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "%s", campaign_con_name(c, k));
-    }
-    for (size_t k = 0; k < c->n_obj; ++k) {
-        snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "dyn_%s", campaign_obj_name(c, k));
-    }
-    for (size_t k = 0; k < FX_N; ++k) {
-        snprintf(t->names[col++], PMOPT_FRONT_NAME_LEN, "%s",
-                 front_extra_name(c, (front_extra)k));
-    }
-    t->n_cols = col;
-    t->n_rows = fr->n_rows;
-    t->values = values;
-    for (size_t r = 0; r < fr->n_rows; ++r) {
-        const front_row *row = &fr->rows[r];
-        double *v = values + r * col;
-        size_t j = 0;
-        v[j++] = (double)r;
-        for (size_t k = 0; k < DESIGN_N_VEC; ++k) {
-            v[j++] = row->x[k];
-        }
-        for (size_t k = 0; k < c->n_obj; ++k) {
-            v[j++] = row->f[k];
-        }
-        for (size_t k = 0; k < c->n_con; ++k) {
-            v[j++] = row->g[k];
-        }
-        for (size_t k = 0; k < c->n_obj; ++k) {
-            v[j++] = row->dyn[k];
-        }
-        for (size_t k = 0; k < FX_N; ++k) {
-            v[j++] = row->extra[k];
-        }
-    }
-}
-
-/* Re-simulates the chosen rows with the dynamic fidelity, in parallel.  A
- * failed simulation leaves the row's dyn values NaN; returns their count. */
-static size_t front_verify_dynamic(front_row *rows, const size_t *which, size_t n_which,
-                                   campaign *c, size_t n_threads)
-{
-    size_t n_failed = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads((int)n_threads) reduction(+ : n_failed)
-    for (size_t j = 0; j < n_which; ++j) {
-        front_row *fr = &rows[which[j]];
-        design d = c->base;
-        design_from_vector(&d, fr->x);
-        pmo_err err;
-        size_t t = (size_t)omp_get_thread_num();
-        if (campaign_objectives(c, &d, PLANT_FIDELITY_DYNAMIC, &c->ws[t], fr->dyn, &err) !=
-            PMO_OK) {
-            for (size_t k = 0; k < CAMPAIGN_MAX_OBJ; ++k) {
-                fr->dyn[k] = NAN;
-            }
-            ++n_failed;
-        }
-    }
-    return n_failed;
-}
-
-/* The knee and the charge-sustaining row (pick's rules on the in-memory
- * table) and the two extremes. */
-static void front_choose(optimize_front *fr, const pmopt_front *table, const char *front_path,
-                         double sustain_tol_kJ)
-{
-    pmopt_pick_objectives obj;
-    pmopt_pick_expr knee, sus;
-    size_t knee_row = 0, sus_row = 0;
-    pmo_err err;
-    fr->n_which = 0;
-    fr->knee = SIZE_MAX;
-    fr->sustain = SIZE_MAX;
-    fr->straight_r2 = NAN;
-    if (pmopt_pick_find_objectives(table, front_path, &obj, &err) != PMO_OK) {
-        return;
-    }
-    fr->straight_r2 = pmopt_pick_straightness(table, &obj);
-    if (pmopt_pick_parse("knee", &knee, &err) == PMO_OK &&
-        pmopt_pick_select(table, &obj, &knee, &knee_row, &err) == PMO_OK) {
-        fr->which[fr->n_which++] = knee_row;
-        fr->knee = knee_row;
-    }
-    if (pmopt_pick_parse("sustaining", &sus, &err) == PMO_OK) {
-        sus.tol_kJ = sustain_tol_kJ;
-        if (pmopt_pick_select(table, &obj, &sus, &sus_row, &err) == PMO_OK) {
-            fr->sustain = sus_row;
-            if (sus_row != knee_row || fr->knee == SIZE_MAX) {
-                fr->which[fr->n_which++] = sus_row;
-            }
-        }
-    }
-    /* the extremes: rows are sorted by f1, so row 0 has the least f1 */
-    size_t best_f2 = 0;
-    for (size_t r = 1; r < fr->n_rows; ++r) {
-        if (fr->rows[r].f[1] < fr->rows[best_f2].f[1]) {
-            best_f2 = r;
-        }
-    }
-    size_t extremes[2] = {0, best_f2};
-    for (size_t e = 0; e < 2; ++e) {
-        bool seen = false;
-        for (size_t j = 0; j < fr->n_which; ++j) {
-            seen = seen || fr->which[j] == extremes[e];
-        }
-        if (!seen) {
-            fr->which[fr->n_which++] = extremes[e];
-        }
-    }
-}
-
 /* ---- benchmarks ---- */
-
-double optimize_bl_f1(const campaign *c, const bl_run_result *r)
-{
-    return c->f1 == CAMPAIGN_F1_H2     ? r->h2_kg * 1e3
-           : c->f1 == CAMPAIGN_F1_J_FC ? r->j_fc_J / PMO_J_PER_KJ
-                                       : r->fuel_J / PMO_J_PER_KJ;
-}
 
 /* The DP optimum and ECMS of the campaign's plant and cycle, charge-
  * sustaining from [sim]'s SoCs.  A failure is told as a warning. */
@@ -493,7 +231,7 @@ static void run_benchmarks(const campaign *c, size_t n_threads, const optimize_h
         model.h2_kg = dr.h2_kg;
         model.fuel_J = dr.fuel_J;
         model.j_fc_J = dr.j_fc_J;
-        refs->dp_model_f1 = optimize_bl_f1(c, &model);
+        refs->dp_model_f1 = campaign_bl_f1(c, &model);
         refs->dp_model_fuel_J = dr.fuel_J;
         refs->dp_wall_s = dr.wall_s;
         refs->have_dp = dp_replay(&dr, BL_PLANT_FAST, NULL, NULL, &refs->dp_fast, &e) == PMO_OK;
@@ -517,81 +255,6 @@ static void run_benchmarks(const campaign *c, size_t n_threads, const optimize_h
 }
 
 /* ---- seeds ---- */
-
-/* RUN/seeds.csv: 'row' and the DESIGN_N_VEC design columns, one row per
- * seed (front_io's format). */
-static pmo_status seeds_write(const char *path, const design *seeds, size_t n, pmo_err *err)
-{
-    pmopt_front t;
-    memset(&t, 0, sizeof t);
-    t.n_cols = 1 + DESIGN_N_VEC;
-    t.n_rows = n;
-    snprintf(t.names[0], PMOPT_FRONT_NAME_LEN, "row");
-    for (size_t k = 0; k < DESIGN_N_VEC; ++k) {
-        snprintf(t.names[1 + k], PMOPT_FRONT_NAME_LEN, "%s", design_field_name(k));
-    }
-    t.values = malloc((n > 0 ? n : 1) * t.n_cols * sizeof *t.values);
-    if (t.values == NULL) {
-        return pmo_fail(err, PMO_ERR_NOMEM, "seeds: out of memory");
-    }
-    for (size_t r = 0; r < n; ++r) {
-        t.values[r * t.n_cols] = (double)r;
-        design_to_vector(&seeds[r], t.values + r * t.n_cols + 1);
-    }
-    pmo_status st = pmopt_front_write(path, &t, err);
-    free(t.values);
-    return st;
-}
-
-/* Reads RUN/seeds.csv back onto 'base' (its settings).  A missing file (a
- * run of an older pmopt) gives no seeds. */
-static pmo_status seeds_read(const char *path, const design *base, design **out, size_t *n,
-                             pmo_err *err)
-{
-    *out = NULL;
-    *n = 0;
-    struct stat sb;
-    if (stat(path, &sb) != 0) {
-        return PMO_OK;
-    }
-    pmopt_front t;
-    pmo_status st = pmopt_front_read(path, &t, err);
-    if (st != PMO_OK) {
-        return pmo_as_input_error(st, err);
-    }
-    size_t col[DESIGN_N_VEC];
-    for (size_t k = 0; k < DESIGN_N_VEC && st == PMO_OK; ++k) {
-        long c = pmopt_front_col(&t, design_field_name(k));
-        if (c < 0) {
-            st = pmo_fail(err, PMO_ERR_PARSE, "%s:1: no column '%s' (expected the %d design "
-                                              "columns pmopt wrote)",
-                          path, design_field_name(k), DESIGN_N_VEC);
-        } else {
-            col[k] = (size_t)c;
-        }
-    }
-    design *d = st == PMO_OK ? calloc(t.n_rows > 0 ? t.n_rows : 1, sizeof *d) : NULL;
-    if (st == PMO_OK && d == NULL) {
-        st = pmo_fail(err, PMO_ERR_NOMEM, "seeds: out of memory");
-    }
-    for (size_t r = 0; st == PMO_OK && r < t.n_rows; ++r) {
-        double x[DESIGN_N_VEC];
-        for (size_t k = 0; k < DESIGN_N_VEC; ++k) {
-            x[k] = pmopt_front_at(&t, r, col[k]);
-        }
-        d[r] = *base;
-        design_from_vector(&d[r], x);
-    }
-    size_t rows = t.n_rows;
-    pmopt_front_free(&t);
-    if (st != PMO_OK) {
-        free(d);
-        return st;
-    }
-    *out = d;
-    *n = rows;
-    return PMO_OK;
-}
 
 /* The seeds of a new run: the non-optimal set unless seed_nonoptimal is
  * off, then every --seed-params file (its settings those of 'base'). */
@@ -841,7 +504,7 @@ pmo_status campaign_optimize(const optimize_request *rq, const optimize_hooks *h
         s.refs.n_clamped += campaign_seed(&s.c, &s.seeds[k], s.seed_x + k * s.c.vars.n_free);
     }
     /* the non-optimal set's charge balance: the slope that corrects every row */
-    s.refs.f1_quantity = f1_quantity_of(&s.c);
+    s.refs.f1_quantity = campaign_f1_quantity(&s.c);
     {
         pmo_err cerr;
         pmo_err_clear(&cerr);
@@ -1027,8 +690,8 @@ pmo_status campaign_optimize(const optimize_request *rq, const optimize_hooks *h
         run_benchmarks(&s.c, n_threads, hooks, &s.refs);
         ri.has_bench = s.refs.have_dp || s.refs.have_ecms;
         ri.bench_dp_f1 = s.refs.have_dp ? s.refs.dp_model_f1 : NAN;
-        ri.bench_dp_fast_f1 = s.refs.have_dp ? optimize_bl_f1(&s.c, &s.refs.dp_fast) : NAN;
-        ri.bench_ecms_f1 = s.refs.have_ecms ? optimize_bl_f1(&s.c, &s.refs.ecms) : NAN;
+        ri.bench_dp_fast_f1 = s.refs.have_dp ? campaign_bl_f1(&s.c, &s.refs.dp_fast) : NAN;
+        ri.bench_ecms_f1 = s.refs.have_ecms ? campaign_bl_f1(&s.c, &s.refs.ecms) : NAN;
         ri.bench_ecms_s = s.refs.have_ecms ? s.refs.ecms_s : NAN;
     }
     front_to_table(&s.front, &s.c, s.table, s.table_values);
@@ -1072,8 +735,8 @@ pmo_status campaign_optimize(const optimize_request *rq, const optimize_hooks *h
     sum->nonopt_f1_sustain_each = ri.has_charge_balance_each ? ri.sustain_intercept_each : NAN;
     sum->straight_r2 = s.front.straight_r2;
     sum->dp_f1 = s.refs.have_dp ? s.refs.dp_model_f1 : NAN;
-    sum->dp_fast_f1 = s.refs.have_dp ? optimize_bl_f1(&s.c, &s.refs.dp_fast) : NAN;
-    sum->ecms_f1 = s.refs.have_ecms ? optimize_bl_f1(&s.c, &s.refs.ecms) : NAN;
+    sum->dp_fast_f1 = s.refs.have_dp ? campaign_bl_f1(&s.c, &s.refs.dp_fast) : NAN;
+    sum->ecms_f1 = s.refs.have_ecms ? campaign_bl_f1(&s.c, &s.refs.ecms) : NAN;
     sum->have_dp = s.refs.have_dp;
     sum->have_ecms = s.refs.have_ecms;
     sum->dp_fuel_kJ = s.refs.have_dp ? s.refs.dp_model_fuel_J / PMO_J_PER_KJ : NAN;

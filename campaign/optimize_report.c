@@ -1,6 +1,6 @@
 /*
  * optimize_report.c -- RUN/report.md and the two plots of a campaign
- * (optimize_internal.h): what was run, the knee and the extremes in both
+ * (optimize_report.h): what was run, the knee and the extremes in both
  * fidelities, the findings; the front (paper fig 22) and the convergence
  * (fig 21) as PNG and SVG with their gnuplot scripts.
  */
@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "optimize_internal.h"
+#include "optimize_report.h"
 #include "pick.h"
 #include "battery.h"
 #include "pm_meta.h"
@@ -156,7 +156,7 @@ static void report_answer(FILE *fp, const campaign *c, const run_manifest *ri,
                 fe->slope_bat, u, fe->slope_sc, fe->intercept, u, fe->r2,
                 front_extra_name(c, FX_F1_SUSTAIN_EACH));
     }
-    const double dp = refs->have_dp ? optimize_bl_f1(c, &refs->dp_fast) : NAN;
+    const double dp = refs->have_dp ? campaign_bl_f1(c, &refs->dp_fast) : NAN;
     fprintf(fp, "\n\n| set | %s | H2 [g] | dE_store [kJ] | dE_bat [kJ] | dE_sc [kJ] | at dE_store "
                 "= 0 | every storage at 0 | above the DP |\n|---|---|---|---|---|---|---|---|---|\n",
             f1n);
@@ -194,7 +194,7 @@ static void report_answer(FILE *fp, const campaign *c, const run_manifest *ri,
                                         "plant (its own model: %.6g)",
                      refs->dp_model_f1);
         }
-        answer_row(fp, c, what, optimize_bl_f1(c, bl[k]), bl[k]->de_store_J / 1e3, de_bat_kJ,
+        answer_row(fp, c, what, campaign_bl_f1(c, bl[k]), bl[k]->de_store_J / 1e3, de_bat_kJ,
                    bl[k]->de_store_J / 1e3 - de_bat_kJ, NAN, NAN, dp);
     }
     fprintf(fp, "\n");
@@ -242,7 +242,7 @@ static void report_answer(FILE *fp, const campaign *c, const run_manifest *ri,
                     100.0 * (r->f[0] - dp) / dp, r->extra[FX_DE_STORE_KJ]);
         }
         if (refs->have_ecms) {
-            double ec = optimize_bl_f1(c, &refs->ecms);
+            double ec = campaign_bl_f1(c, &refs->ecms);
             fprintf(fp, ", ECMS %+.2f %%", 100.0 * (ec - dp) / dp);
         }
         fprintf(fp, ".\n\n");
