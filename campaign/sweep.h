@@ -91,10 +91,7 @@
 #include "optimize.h"
 #include "pick.h"
 #include "pmo_status.h"
-
-#define SWEEP_MAX_LIST 16
-#define SWEEP_MAX_SIZES (SWEEP_MAX_LIST * SWEEP_MAX_LIST)
-#define SWEEP_PATH_LEN 1200
+#include "sweep_report.h"
 
 typedef struct sweep_request {
     const char *config_path;       /* the configuration file */

@@ -1,7 +1,7 @@
 /*
- * sweep_report.c -- DIR/report.md of a sizing sweep (sweep.h): what was
- * run, the tables, the plots, and the paper's findings as our model gives
- * them, with the reason where they differ.
+ * sweep_report.c -- DIR/report.md of a sizing sweep (sweep_report.h):
+ * what was run, the tables, the plots, and the paper's findings as our
+ * model gives them, with the reason where they differ.
  */
 #include <inttypes.h>
 #include <math.h>
@@ -10,7 +10,7 @@
 
 #include "pmo_io.h"
 #include "pmo_version.h"
-#include "sweep_internal.h"
+#include "sweep_report.h"
 #include "units.h"
 
 /* The figures a finding lists per size: an energy-account item
@@ -44,7 +44,7 @@ static double fig_value(const sweep_size *z, bool nonopt, int which)
     }
 }
 
-static void list_values(FILE *fp, const sweep_ctx *sc, const size_t *idx, size_t n, bool nonopt,
+static void list_values(FILE *fp, const sweep_result *sc, const size_t *idx, size_t n, bool nonopt,
                         int which, const char *fmt)
 {
     for (size_t j = 0; j < n; ++j) {
@@ -69,7 +69,7 @@ static void put_pct(FILE *fp, double pct)
 
 /* The DP optimum and ECMS per size beside the picked and the non-optimal
  * set, all at zero stored-energy change (nothing without --benchmarks). */
-static void benchmark_table(FILE *fp, const sweep_ctx *sc)
+static void benchmark_table(FILE *fp, const sweep_result *sc)
 {
     size_t n_dp = 0;
     for (size_t i = 0; i < sc->n_sizes; ++i) {
@@ -143,7 +143,7 @@ static void benchmark_table(FILE *fp, const sweep_ctx *sc)
 /* How a figure moves over the sizes idx[0..n) (ascending sc_parallel). */
 typedef enum sweep_trend { TREND_NONE, TREND_FALLS, TREND_RISES, TREND_MIXED } sweep_trend;
 
-static sweep_trend trend_of(const sweep_ctx *sc, const size_t *idx, size_t n, bool nonopt,
+static sweep_trend trend_of(const sweep_result *sc, const size_t *idx, size_t n, bool nonopt,
                             int which, size_t *at_min)
 {
     *at_min = 0;
@@ -170,7 +170,7 @@ static sweep_trend trend_of(const sweep_ctx *sc, const size_t *idx, size_t n, bo
 
 /* "NAME a, b, c kJ: **holds** (falls throughout)" for the paper's "falls
  * as the supercap grows". */
-static void falls_finding(FILE *fp, const sweep_ctx *sc, const size_t *idx, size_t n,
+static void falls_finding(FILE *fp, const sweep_result *sc, const size_t *idx, size_t n,
                           bool nonopt, int which, const char *name)
 {
     size_t at_min = 0;
@@ -191,7 +191,7 @@ static void falls_finding(FILE *fp, const sweep_ctx *sc, const size_t *idx, size
 /* Indices of the sizes with n_fc == fc, ascending sc (the list is sorted);
  * 'picked_only' keeps those with a picked set, 'met_only' those whose
  * non-optimal set met the load (unmet within the campaign's tolerance). */
-static size_t group_sel(const sweep_ctx *sc, size_t fc, bool picked_only, bool met_only,
+static size_t group_sel(const sweep_result *sc, size_t fc, bool picked_only, bool met_only,
                         size_t *idx)
 {
     size_t n = 0;
@@ -206,7 +206,7 @@ static size_t group_sel(const sweep_ctx *sc, size_t fc, bool picked_only, bool m
 }
 
 /* Position (in idx) of the largest soc_sc_std / smallest soc_bat_range. */
-static size_t arg_extreme(const sweep_ctx *sc, const size_t *idx, size_t n, bool nonopt,
+static size_t arg_extreme(const sweep_result *sc, const size_t *idx, size_t n, bool nonopt,
                           bool bat_range)
 {
     size_t best = 0;
@@ -223,7 +223,7 @@ static size_t arg_extreme(const sweep_ctx *sc, const size_t *idx, size_t n, bool
 }
 
 /* The largest self-discharge of the non-optimal set over idx[0..n). */
-static double sd_max_kJ(const sweep_ctx *sc, const size_t *idx, size_t n)
+static double sd_max_kJ(const sweep_result *sc, const size_t *idx, size_t n)
 {
     double m = 0.0;
     for (size_t j = 0; j < n; ++j) {
@@ -232,7 +232,7 @@ static double sd_max_kJ(const sweep_ctx *sc, const size_t *idx, size_t n)
     return m;
 }
 
-static void no_pick_finding(FILE *fp, const sweep_ctx *sc, const sweep_size *z)
+static void no_pick_finding(FILE *fp, const sweep_result *sc, const sweep_size *z)
 {
     fprintf(fp, "- **No picked set at sc_parallel %zu**: ", z->sc);
     if (z->front_size == 0) {
@@ -258,7 +258,7 @@ static void no_pick_finding(FILE *fp, const sweep_ctx *sc, const sweep_size *z)
     fprintf(fp, "\n");
 }
 
-static void findings_group(FILE *fp, const sweep_ctx *sc, size_t fc)
+static void findings_group(FILE *fp, const sweep_result *sc, size_t fc)
 {
     const sweep_size *zs = sc->sizes;
     size_t all[SWEEP_MAX_SIZES], pk[SWEEP_MAX_SIZES], met[SWEEP_MAX_SIZES];
@@ -441,7 +441,7 @@ static void findings_group(FILE *fp, const sweep_ctx *sc, size_t fc)
     fprintf(fp, "\n");
 }
 
-pmo_status sweep_report(const sweep_ctx *sc, pmo_err *err)
+pmo_status sweep_report(const sweep_result *sc, pmo_err *err)
 {
     char path[SWEEP_PATH_LEN + 64];
     snprintf(path, sizeof path, "%s/report.md", sc->out_dir);

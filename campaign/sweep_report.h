@@ -1,16 +1,28 @@
 /*
- * sweep_internal.h -- what sweep.c and sweep_report.c share: one size's
- * results and the sweep's context.
+ * sweep_report.h -- what a sizing sweep (sweep.h) writes besides its
+ * campaigns, and the results it writes them from: one size's campaign,
+ * pick, simulations, charge balance and benchmarks (sweep_size), and the
+ * sweep's (sweep_result).  sweep_files.c writes DIR/sweep.csv,
+ * sweep_nonopt.csv, sweep_charge_balance.csv and the plots of figs 21, 23
+ * and 25; sweep_report.c writes DIR/report.md.  The columns and the report
+ * are described in sweep.h.  Nothing here prints.
  */
-#ifndef PMOPT_SWEEP_INTERNAL_H
-#define PMOPT_SWEEP_INTERNAL_H
+#ifndef PMOPT_SWEEP_REPORT_H
+#define PMOPT_SWEEP_REPORT_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
 #include "baselines.h"
+#include "charge_balance.h"
+#include "config.h"
+#include "pick.h"
+#include "pmo_status.h"
 #include "study_util.h"
-#include "sweep.h"
+
+#define SWEEP_MAX_LIST 16
+#define SWEEP_MAX_SIZES (SWEEP_MAX_LIST * SWEEP_MAX_LIST)
+#define SWEEP_PATH_LEN 1200
 
 /* "nearly constant" battery SoC (paper fig 23, doubled supercap): a range of
  * SoC_b below this over the cycle, chosen before any run */
@@ -67,10 +79,9 @@ double sweep_ecms_fuel_sustain_kJ(const sweep_size *z);
  * either is missing). */
 double sweep_above_dp_pct(const sweep_size *z, double fuel_kJ, bool from_pick);
 
-typedef struct sweep_ctx {
+/* The sweep's results and what the report says of how they were made. */
+typedef struct sweep_result {
     const char *config_path, *out_dir, *cycle_path;
-    const sweep_request *rq;
-    const sweep_hooks *hooks;
     pmopt_pick_expr pick;
     const pmopt_config *base;
     sweep_size *sizes;
@@ -80,9 +91,26 @@ typedef struct sweep_ctx {
     char seed[32], pop[32], gens[32], threads[32];
     double unmet_tol_kJ;               /* a size "meets the load" within this ([optimize]) */
     bool plots;
-} sweep_ctx;
+} sweep_result;
 
-/* Writes DIR/report.md. */
-pmo_status sweep_report(const sweep_ctx *sc, pmo_err *err);
+/* Writes DIR/sweep.csv (one row per size: the picked set's account, the
+ * non-optimal set's, the fit, the campaign's figures, the benchmarks; nan
+ * where a size has no pick or no benchmark) atomically.  PMO_ERR_IO when it
+ * cannot be written. */
+pmo_status sweep_csv_write(const sweep_result *sc, pmo_err *err);
 
-#endif /* PMOPT_SWEEP_INTERNAL_H */
+/* Writes DIR/sweep_nonopt.csv (the built-in non-optimal set at every size,
+ * the fig 25 baseline, with its detail) and DIR/sweep_charge_balance.csv
+ * (the points of every size's charge balance) atomically.  PMO_ERR_IO when
+ * one cannot be written. */
+pmo_status sweep_nonopt_csv_write(const sweep_result *sc, pmo_err *err);
+
+/* Writes and runs DIR/convergence.gp (fig 21), soc_fc.gp (fig 23) and
+ * energy.gp (fig 25) over the files above and the sizes' traces; sets
+ * sc->plots when all three plots were made ('note' says why not). */
+void sweep_plots(sweep_result *sc, pmo_err *note);
+
+/* Writes DIR/report.md atomically.  PMO_ERR_IO when it cannot be written. */
+pmo_status sweep_report(const sweep_result *sc, pmo_err *err);
+
+#endif /* PMOPT_SWEEP_REPORT_H */
