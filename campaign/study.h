@@ -42,38 +42,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "params_io.h"
-#include "pick.h"
 #include "pmo_status.h"
-#include "study_util.h"
-
-#define STUDY_N_CASES 3
-#define STUDY_PATH_LEN 1200
-
-typedef struct study_case {
-    const char *rule;        /* the --by rule */
-    pmopt_params_file pf;
-    pmopt_pick_result pick;
-    study_run run;
-    double e[STUDY_E_N];     /* its energy account (study_util.h) */
-} study_case;
-
-typedef struct study_priority_result {
-    study_case cases[STUDY_N_CASES];
-    study_run nonopt;              /* the built-in non-optimal set on the same plant */
-    double e_nonopt[STUDY_E_N];
-    bool cb_ok;                    /* its charge balance succeeded (else fuel_sustain is NaN) */
-    char cb_msg[PMO_ERR_MSG_LEN];
-    charge_balance cb;
-    size_t n_run_sets;             /* the plant's --set overrides: the run's recorded ones
-                                      kept, then the study's */
-    size_t n_sets;
-    char sets[PMOPT_MAX_SETS][PMOPT_SET_LEN];
-    char overrides[STUDY_OVERRIDES_LEN * 2];
-    char out_dir[STUDY_PATH_LEN];
-    bool plots_made;
-    char plot_note[PMO_ERR_MSG_LEN]; /* why the plot was not made */
-} study_priority_result;
+#include "study_report.h"
 
 /* Runs the study of RUN into 'out_dir' (NULL: RUN/study_priority) with the
  * study's --set overrides 'sets' ("SECTION.KEY=VALUE", n_sets of them; may
