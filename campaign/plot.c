@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "pmo_io.h"
+#include "pmo_util.h"
 
 bool pmopt_gnuplot_available(void)
 {
@@ -206,4 +207,25 @@ bool pmopt_plot_verify(const char *dir, pmo_err *note)
         }
     }
     return all;
+}
+
+bool pmopt_gnuplot_png_svg(const char *dir, const char *name, int width, int height,
+                           const char *body, pmo_err *note)
+{
+    size_t cap = 2 * strlen(body) + 512;
+    char *script = malloc(cap);
+    if (script == NULL) {
+        return false;
+    }
+    size_t len = 0;
+    bool ok = pmo_appendf(script, cap, &len,
+                            "# %s: written by pmopt; re-run with 'gnuplot %s.gp' in this "
+                            "directory\nset datafile separator ','\n"
+                            "set terminal pngcairo size %d,%d\nset output '%s.png'\n%s"
+                            "set terminal svg size %d,%d dynamic enhanced\nset output '%s.svg'\n"
+                            "%sunset output\n",
+                            name, name, width, height, name, body, width, height, name, body);
+    bool made = ok && pmopt_gnuplot(dir, name, script, note);
+    free(script);
+    return made;
 }

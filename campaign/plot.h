@@ -21,6 +21,13 @@ bool pmopt_gnuplot_available(void);
  * line. */
 bool pmopt_gnuplot(const char *dir, const char *name, const char *script, pmo_err *note);
 
+/* Writes DIR/NAME.gp, which draws 'body' (gnuplot commands, any multiplot
+ * included) once to NAME.png (pngcairo) and once to NAME.svg, W x H pixels,
+ * and runs it as pmopt_gnuplot does.  Returns true when both files were
+ * made; otherwise 'note' (may be NULL) says why. */
+bool pmopt_gnuplot_png_svg(const char *dir, const char *name, int width, int height,
+                           const char *body, pmo_err *note);
+
 /* The section-4 plots (figs 9-13) from the traces that 'pmopt verify --out DIR'
  * wrote; each plot is skipped when its CSV is absent.  true when every plot
  * whose CSV is there was made (else 'note' says why). */

@@ -12,6 +12,7 @@
 #include "cfg.h"
 #include "config.h"
 #include "manifest.h"
+#include "overrides.h"
 #include "pmo_io.h"
 #include "pmo_util.h"
 #include "rundir.h"
@@ -26,10 +27,10 @@ static pmo_status merge_sets(const run_manifest *man, const char *const *sets, s
     size_t n = 0;
     for (size_t k = 0; k < man->n_sets; ++k) {
         char key[PMOPT_SET_LEN], other[PMOPT_SET_LEN];
-        study_set_key(man->sets[k], key, sizeof key);
+        overrides_set_key(man->sets[k], key, sizeof key);
         bool replaced = false;
         for (size_t j = 0; j < n_sets && !replaced; ++j) {
-            study_set_key(sets[j], other, sizeof other);
+            overrides_set_key(sets[j], other, sizeof other);
             replaced = strcmp(key, other) == 0;
         }
         if (!replaced) {
@@ -129,10 +130,10 @@ pmo_status campaign_study_priority(const char *run_dir, const char *out_dir_opt,
     /* the sizing overrides apply after every --set: one of the keys they set
      * would be overwritten */
     if ((strstr(overrides, "sc_parallel=") != NULL &&
-         (st = study_refuse_set(cfg, "supercap.sc_parallel", "the run's overrides set it",
+         (st = overrides_refuse_set(cfg, "supercap.sc_parallel", "the run's overrides set it",
                                 "another key", err)) != PMO_OK) ||
         (strstr(overrides, "n_fc=") != NULL &&
-         (st = study_refuse_set(cfg, "fuelcell.n_fc", "the run's overrides set it",
+         (st = overrides_refuse_set(cfg, "fuelcell.n_fc", "the run's overrides set it",
                                 "another key", err)) != PMO_OK)) {
         goto done;
     }
@@ -147,7 +148,7 @@ pmo_status campaign_study_priority(const char *run_dir, const char *out_dir_opt,
         }
     }
     snprintf(where, sizeof where, "%s:%zu", man_path, line);
-    if ((st = study_apply_overrides(cfg, overrides, where, err)) != PMO_OK) {
+    if ((st = overrides_apply(cfg, overrides, where, err)) != PMO_OK) {
         goto done;
     }
     for (size_t k = 0; k < STUDY_N_CASES; ++k) {

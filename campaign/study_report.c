@@ -78,7 +78,7 @@ bool study_priority_plot(const char *dir, pmo_err *note)
         }
     }
     pmo_appendf(body, sizeof body, &len, "unset multiplot\n");
-    return study_plot(dir, "priority", 1100, 1000, body, note);
+    return pmopt_gnuplot_png_svg(dir, "priority", 1100, 1000, body, note);
 }
 
 pmo_status study_priority_report(const char *dir, const char *run_dir,

@@ -15,6 +15,7 @@
 #include "charge_balance.h"
 #include "config.h"
 #include "manifest.h"
+#include "overrides.h"
 #include "params_io.h"
 #include "pick.h"
 #include "pmo_status.h"
@@ -42,7 +43,7 @@ typedef struct study_priority_result {
                                       kept, then the study's */
     size_t n_sets;
     char sets[PMOPT_MAX_SETS][PMOPT_SET_LEN];
-    char overrides[STUDY_OVERRIDES_LEN * 2];
+    char overrides[OVERRIDES_LEN * 2];
     char out_dir[STUDY_PATH_LEN];
     bool plots_made;
     char plot_note[PMO_ERR_MSG_LEN]; /* why the plot was not made */

@@ -1,7 +1,7 @@
 /*
- * study_util.c -- sizing overrides, the traced closed loop with its SoC
- * statistics and PNG+SVG plots for 'pmopt sweep' and 'pmopt study'
- * (study_util.h documents the formats and formulas).
+ * study_util.c -- the traced closed loop with its SoC statistics and its
+ * energy account for 'pmopt sweep' and 'pmopt study' (study_util.h
+ * documents the formats and formulas).
  */
 #include "study_util.h"
 
@@ -10,84 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "plot.h"
 #include "pmo_io.h"
 #include "pmo_util.h"
 #include "units.h"
-
-/* A decimal integer in 1 .. STUDY_MAX_UNITS filling all of [s, s + n). */
-static bool parse_units(const char *s, size_t n, size_t *out)
-{
-    if (n == 0 || n > 4) {
-        return false;
-    }
-    size_t v = 0;
-    for (size_t i = 0; i < n; ++i) {
-        if (s[i] < '0' || s[i] > '9') {
-            return false;
-        }
-        v = 10 * v + (size_t)(s[i] - '0');
-    }
-    if (v < 1 || v > STUDY_MAX_UNITS) {
-        return false;
-    }
-    *out = v;
-    return true;
-}
-
-pmo_status study_apply_overrides(pmopt_config *cfg, const char *text, const char *where,
-                                 pmo_err *err)
-{
-    if (strcmp(text, "none") == 0 || text[0] == '\0') {
-        return PMO_OK;
-    }
-    plant_params p = cfg->plant;
-    size_t file_n_fc = cfg->plant.fc.n_fc;
-    const char *item = text;
-    while (*item != '\0') {
-        const char *end = strchr(item, ',');
-        size_t len = end != NULL ? (size_t)(end - item) : strlen(item);
-        const char *eq = memchr(item, '=', len);
-        size_t v = 0;
-        bool ok = eq != NULL && parse_units(eq + 1, len - (size_t)(eq + 1 - item), &v);
-        size_t klen = eq != NULL ? (size_t)(eq - item) : 0;
-        if (ok && klen == 11 && strncmp(item, "sc_parallel", 11) == 0) {
-            p.sc.n_parallel = v;
-        } else if (ok && klen == 4 && strncmp(item, "n_fc", 4) == 0) {
-            p.fc.n_fc = v;
-            p.dcdc_fc.p_rated_W = cfg->plant.dcdc_fc.p_rated_W * (double)v / (double)file_n_fc;
-        } else {
-            return pmo_fail(err, PMO_ERR_PARSE,
-                            "%s: override '%.*s' does not parse (expected sc_parallel=K or "
-                            "n_fc=N with K, N in 1..%d, comma-separated, or none)",
-                            where, (int)(len > 60 ? 60 : len), item, STUDY_MAX_UNITS);
-        }
-        item += len;
-        if (*item == ',') {
-            ++item;
-            if (*item == '\0') {
-                return pmo_fail(err, PMO_ERR_PARSE,
-                                "%s: overrides '%s' end with a comma (expected another item)",
-                                where, text);
-            }
-        }
-    }
-    pmo_err verr;
-    if (plant_params_validate(&p, &verr) != PMO_OK) {
-        return pmo_fail(err, PMO_ERR_PARSE, "%s: overrides '%s': %s", where, text, verr.msg);
-    }
-    cfg->plant = p;
-    return PMO_OK;
-}
-
-void study_format_overrides(size_t sc_parallel, size_t n_fc, char *buf, size_t n)
-{
-    if (n_fc > 0) {
-        snprintf(buf, n, "sc_parallel=%zu,n_fc=%zu", sc_parallel, n_fc);
-    } else {
-        snprintf(buf, n, "sc_parallel=%zu", sc_parallel);
-    }
-}
 
 pmo_status study_env_init(study_env *env, const pmopt_config *cfg, const char *cycle_path,
                           pmo_err *err)
@@ -243,52 +168,4 @@ void study_cb_range(const charge_balance *cb, double *lo_kJ, double *hi_kJ)
         *lo_kJ = i == 0 ? x : fmin(*lo_kJ, x);
         *hi_kJ = i == 0 ? x : fmax(*hi_kJ, x);
     }
-}
-
-void study_set_key(const char *arg, char *key, size_t cap)
-{
-    size_t n = 0;
-    for (const char *c = arg; *c != '\0' && *c != '='; ++c) {
-        if (*c != ' ' && *c != '\t' && n + 1 < cap) {
-            key[n++] = *c;
-        }
-    }
-    if (cap > 0) {
-        key[n] = '\0';
-    }
-}
-
-pmo_status study_refuse_set(const pmopt_config *cfg, const char *key, const char *why,
-                            const char *expected, pmo_err *err)
-{
-    for (size_t k = 0; k < cfg->n_sets; ++k) {
-        char lhs[PMOPT_SET_LEN];
-        study_set_key(cfg->sets[k], lhs, sizeof lhs);
-        if (strcmp(lhs, key) == 0) {
-            return pmo_fail(err, PMO_ERR_ARG, "--set: %s: %s (expected %s)", cfg->sets[k], why,
-                            expected);
-        }
-    }
-    return PMO_OK;
-}
-
-bool study_plot(const char *dir, const char *name, int width, int height, const char *body,
-                pmo_err *note)
-{
-    size_t cap = 2 * strlen(body) + 512;
-    char *script = malloc(cap);
-    if (script == NULL) {
-        return false;
-    }
-    size_t len = 0;
-    bool ok = pmo_appendf(script, cap, &len,
-                            "# %s: written by pmopt; re-run with 'gnuplot %s.gp' in this "
-                            "directory\nset datafile separator ','\n"
-                            "set terminal pngcairo size %d,%d\nset output '%s.png'\n%s"
-                            "set terminal svg size %d,%d dynamic enhanced\nset output '%s.svg'\n"
-                            "%sunset output\n",
-                            name, name, width, height, name, body, width, height, name, body);
-    bool made = ok && pmopt_gnuplot(dir, name, script, note);
-    free(script);
-    return made;
 }

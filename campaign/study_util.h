@@ -1,17 +1,8 @@
 /*
- * study_util.h -- helpers shared by 'pmopt sweep' and 'pmopt study' (the
- * paper's section 7, figs 21-25): sizing overrides of a configuration, the
- * closed loop of one parameter set with its trace and SoC statistics, and
- * gnuplot plots that are written as PNG and SVG by one script.
- *
- * Overrides are the text a campaign records in RUN/manifest.ini ('overrides
- * = ...'): "none", or comma-separated items
- *   sc_parallel=K   supercap strings in parallel ([supercap] sc_parallel)
- *   n_fc=N          fuel-cell modules in series ([fuelcell] n_fc); the FC
- *                   converter's rating [dcdc_fc] p_rated_kW is scaled by
- *                   N / (the file's n_fc) so that its load fraction, and
- *                   hence its efficiency, stays that of the file's sizing
- * K and N are decimal integers in 1 .. STUDY_MAX_UNITS.
+ * study_util.h -- what 'pmopt sweep' and 'pmopt study' (the paper's
+ * section 7, figs 21-25) simulate: the closed loop of one parameter set
+ * with its trace, SoC statistics and energy account, the non-optimal set
+ * and its charge balance.
  *
  * Statistics of a run (every controller sample, end-of-sample SoCs):
  *   soc_sc_std    population standard deviation of SoC_sc over the cycle,
@@ -66,21 +57,6 @@
 #include "pmo_status.h"
 #include "sim.h"
 #include "vehicle.h"
-
-#define STUDY_MAX_UNITS 1000
-#define STUDY_OVERRIDES_LEN 128
-
-/* Applies override text 'text' (see above) to '*cfg'; 'where' names the
- * text's origin in messages ("FILE:LINE" or an option).  PMO_ERR_PARSE
- * "WHERE: override 'ITEM' ... (expected sc_parallel=K or n_fc=N ...)" for an
- * item that does not parse; the config is then unchanged.  The result is
- * validated with plant_params_validate. */
-pmo_status study_apply_overrides(pmopt_config *cfg, const char *text, const char *where,
-                                 pmo_err *err);
-
-/* The override text of a sizing: "sc_parallel=K" and, when n_fc > 0,
- * ",n_fc=N".  'buf' of STUDY_OVERRIDES_LEN bytes. */
-void study_format_overrides(size_t sc_parallel, size_t n_fc, char *buf, size_t n);
 
 /* What one closed-loop run of a study needs: the config, its cycle and load. */
 typedef struct study_env {
@@ -148,25 +124,8 @@ void study_nonoptimal(const study_env *env, design *d);
 pmo_status study_charge_balance(const study_env *env, const design *d, charge_balance *out,
                                 pmo_err *err);
 
-/* The left side of override 'arg' ("SECTION.KEY=VALUE") without its
- * spaces, into key[cap] (cut to fit). */
-void study_set_key(const char *arg, char *key, size_t cap);
-
 /* The range of dE_store [kJ] over the points of 'cb' (NaN, NaN without
  * points): a correction outside it extrapolates the fitted line. */
 void study_cb_range(const charge_balance *cb, double *lo_kJ, double *hi_kJ);
-
-/* PMO_ERR_ARG "--set: ARG: WHY (expected EXPECTED)" when one of cfg->sets
- * (the --set overrides applied) sets 'key' ("SECTION.KEY"; spaces in the
- * override's left side ignored), e.g. a sweep's supercap.sc_parallel, which
- * the sizes set. */
-pmo_status study_refuse_set(const pmopt_config *cfg, const char *key, const char *why,
-                            const char *expected, pmo_err *err);
-
-/* Writes DIR/NAME.gp, which draws 'body' (gnuplot commands, any multiplot
- * included) once to NAME.png (pngcairo) and once to NAME.svg, W x H pixels,
- * and runs it (plot.h).  Returns true when both files were made. */
-bool study_plot(const char *dir, const char *name, int width, int height, const char *body,
-                pmo_err *note);
 
 #endif /* PMOPT_STUDY_UTIL_H */

@@ -10,6 +10,7 @@
 
 #include "dp.h"
 #include "manifest.h"
+#include "overrides.h"
 #include "params_io.h"
 #include "pmo_io.h"
 #include "pmo_util.h"
@@ -39,11 +40,11 @@ pmo_status sweep_parse_list(const char *option, const char *text, size_t *out, s
             ok = p[i] >= '0' && p[i] <= '9';
             v = 10 * v + (size_t)(p[i] - '0');
         }
-        if (!ok || v < 1 || v > STUDY_MAX_UNITS) {
+        if (!ok || v < 1 || v > OVERRIDES_MAX_UNITS) {
             return pmo_fail(err, PMO_ERR_ARG,
                             "%s '%s': item '%.*s' is not an integer in 1..%d (expected a list "
                             "like 1,2,4,8)",
-                            option, text, (int)(len > 20 ? 20 : len), p, STUDY_MAX_UNITS);
+                            option, text, (int)(len > 20 ? 20 : len), p, OVERRIDES_MAX_UNITS);
         }
         for (size_t i = 0; i < *n; ++i) {
             if (out[i] == v) {
@@ -126,7 +127,7 @@ static pmo_status sweep_run_size(sweep_result *sc, const sweep_request *srq,
         goto done;
     }
     *cfg = *sc->base;
-    if ((st = study_apply_overrides(cfg, z->overrides, "--sc-parallel/--n-fc", err)) != PMO_OK) {
+    if ((st = overrides_apply(cfg, z->overrides, "--sc-parallel/--n-fc", err)) != PMO_OK) {
         goto done;
     }
     if (h != NULL && h->on_size != NULL) {
@@ -251,11 +252,11 @@ static pmo_status sweep_prepare(sweep_result *sc, const sweep_request *rq, pmo_e
 {
     sc->n_sizes = 0;
     /* the sizes set these per size, after the --set overrides */
-    pmo_status sst = study_refuse_set(sc->base, "supercap.sc_parallel",
+    pmo_status sst = overrides_refuse_set(sc->base, "supercap.sc_parallel",
                                       "the sweep sets the supercap strings per size",
                                       "--sc-parallel LIST", err);
     if (sst == PMO_OK && sc->fc_given) {
-        sst = study_refuse_set(sc->base, "fuelcell.n_fc",
+        sst = overrides_refuse_set(sc->base, "fuelcell.n_fc",
                                "the sweep sets the fuel-cell modules per size", "--n-fc LIST",
                                err);
     }
@@ -283,11 +284,11 @@ static pmo_status sweep_prepare(sweep_result *sc, const sweep_request *rq, pmo_e
                 snprintf(z->name, sizeof z->name, "sc_%zu", z->sc);
                 snprintf(z->label, sizeof z->label, "%zu strings", z->sc);
             }
-            study_format_overrides(z->sc, sc->fc_given ? z->fc : 0, z->overrides,
+            overrides_format(z->sc, sc->fc_given ? z->fc : 0, z->overrides,
                                    sizeof z->overrides);
             snprintf(z->dir, sizeof z->dir, "%s/%s", sc->out_dir, z->name);
             *probe = *sc->base;
-            st = study_apply_overrides(probe, z->overrides, "--sc-parallel/--n-fc", err);
+            st = overrides_apply(probe, z->overrides, "--sc-parallel/--n-fc", err);
             if (st == PMO_OK && path_exists(z->dir)) {
                 st = pmo_fail(err, PMO_ERR_ARG, "%s:0: exists already (expected a new --out DIR)",
                               z->dir);

@@ -130,7 +130,7 @@ typedef struct sweep_summary {
 pmo_status campaign_sweep(const sweep_request *rq, const sweep_hooks *hooks,
                           sweep_summary *sum, pmo_err *err);
 
-/* Parses "K1,K2,...": decimal integers 1..STUDY_MAX_UNITS, distinct, at most
+/* Parses "K1,K2,...": decimal integers 1..OVERRIDES_MAX_UNITS, distinct, at most
  * SWEEP_MAX_LIST; sorted ascending into 'out'.  PMO_ERR_ARG "OPTION '...':
  * ..." otherwise. */
 pmo_status sweep_parse_list(const char *option, const char *text, size_t *out, size_t *n,

@@ -228,7 +228,7 @@ void sweep_plots(sweep_result *sc, pmo_err *note)
         }
     }
     pmo_appendf(body, SWEEP_SCRIPT_LEN, &len, "unset multiplot\n");
-    bool a = study_plot(sc->out_dir, "convergence", 1000, 1000, body, note);
+    bool a = pmopt_gnuplot_png_svg(sc->out_dir, "convergence", 1000, 1000, body, note);
 
     /* fig 23: SoCs and fuel-cell power of every picked set (solid) and of
      * the non-optimal set (dashed), one colour per size */
@@ -261,7 +261,7 @@ void sweep_plots(sweep_result *sc, pmo_err *note)
         pmo_appendf(body, SWEEP_SCRIPT_LEN, &len, "\n");
     }
     pmo_appendf(body, SWEEP_SCRIPT_LEN, &len, "unset multiplot\n");
-    bool b = study_plot(sc->out_dir, "soc_fc", 1100, 1000, body, note);
+    bool b = pmopt_gnuplot_png_svg(sc->out_dir, "soc_fc", 1100, 1000, body, note);
 
     /* fig 25 on the honest account: (a) the energy the sources gave, with
      * the paper's terminal measure beside it; (b) the fuel at zero
@@ -350,7 +350,7 @@ void sweep_plots(sweep_result *sc, pmo_err *note)
         pmo_appendf(body, SWEEP_SCRIPT_LEN, &len, "\n");
     }
     pmo_appendf(body, SWEEP_SCRIPT_LEN, &len, "unset multiplot\n");
-    bool c = study_plot(sc->out_dir, "energy", 1100, 900, body, note);
+    bool c = pmopt_gnuplot_png_svg(sc->out_dir, "energy", 1100, 900, body, note);
     sc->plots = a && b && c;
     free(body);
 }

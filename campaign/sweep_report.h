@@ -16,6 +16,7 @@
 #include "baselines.h"
 #include "charge_balance.h"
 #include "config.h"
+#include "overrides.h"
 #include "pick.h"
 #include "pmo_status.h"
 #include "study_util.h"
@@ -37,7 +38,7 @@ typedef struct sweep_size {
     bool fc_given;
     char name[48];          /* sc_K or sc_K_fc_N */
     char label[48];         /* for plots */
-    char overrides[STUDY_OVERRIDES_LEN];
+    char overrides[OVERRIDES_LEN];
     char dir[SWEEP_PATH_LEN];
     bool picked;            /* the pick and its simulation succeeded */
     size_t pick_row;

@@ -44,7 +44,7 @@ static void sweep_usage(FILE *out)
             "sweep_charge_balance.csv, trace_<size>.csv, convergence/soc_fc/energy plots (PNG\n"
             "and SVG) and report.md.\n"
             "Exit status: 0 done, 1 a campaign failed or was interrupted, 2 bad input.\n",
-            STUDY_MAX_UNITS);
+            OVERRIDES_MAX_UNITS);
 }
 
 typedef struct sweep_view {

@@ -79,6 +79,7 @@
 
 #include "config.h"
 #include "pmo_status.h"
+#include "overrides.h"
 #include "study_util.h"
 
 #define MAX_ROWS 16
@@ -653,7 +654,7 @@ static void n_fc_without_gnuplot(void **state)
 }
 
 /* The override text applied to a config: n_fc scales the FC converter. */
-static void overrides_apply(void **state)
+static void sizing_overrides(void **state)
 {
     (void)state;
     pmopt_config *cfg = malloc(sizeof *cfg);
@@ -662,26 +663,26 @@ static void overrides_apply(void **state)
     assert_int_equal(pmopt_config_load("configs/reference.ini", cfg, &err), PMO_OK);
     double p_rated_W = cfg->plant.dcdc_fc.p_rated_W;
     assert_int_equal(cfg->plant.fc.n_fc, 4);
-    assert_int_equal(study_apply_overrides(cfg, "sc_parallel=2,n_fc=8", "x", &err), PMO_OK);
+    assert_int_equal(overrides_apply(cfg, "sc_parallel=2,n_fc=8", "x", &err), PMO_OK);
     assert_int_equal(cfg->plant.sc.n_parallel, 2);
     assert_int_equal(cfg->plant.fc.n_fc, 8);
     assert_true(pmo_near(cfg->plant.dcdc_fc.p_rated_W, 2.0 * p_rated_W, 1e-15, 0));
-    assert_int_equal(study_apply_overrides(cfg, "none", "x", &err), PMO_OK);
+    assert_int_equal(overrides_apply(cfg, "none", "x", &err), PMO_OK);
     assert_int_equal(cfg->plant.sc.n_parallel, 2);
     static const char *const bad[] = {"sc_parallel=0", "sc_parallel=", "sc_parallel=x",
                                       "n_fc=1001",     "foo=2",        "sc_parallel=2,",
                                       "sc_parallel",   ",",            "sc_parallel=-1"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
-        if (study_apply_overrides(cfg, bad[i], "M:3", &err) != PMO_ERR_PARSE) {
+        if (overrides_apply(cfg, bad[i], "M:3", &err) != PMO_ERR_PARSE) {
             fail_msg("override '%s' accepted", bad[i]);
         }
         assert_non_null(strstr(err.msg, "M:3: "));
         assert_int_equal(cfg->plant.sc.n_parallel, 2); /* unchanged */
     }
-    char buf[STUDY_OVERRIDES_LEN];
-    study_format_overrides(8, 0, buf, sizeof buf);
+    char buf[OVERRIDES_LEN];
+    overrides_format(8, 0, buf, sizeof buf);
     assert_string_equal(buf, "sc_parallel=8");
-    study_format_overrides(8, 5, buf, sizeof buf);
+    overrides_format(8, 5, buf, sizeof buf);
     assert_string_equal(buf, "sc_parallel=8,n_fc=5");
     free(cfg);
 }
@@ -882,7 +883,7 @@ static int teardown(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(overrides_apply),
+        cmocka_unit_test(sizing_overrides),
         cmocka_unit_test(bad_input_exit_2),
         cmocka_unit_test(n_fc_without_gnuplot),
         cmocka_unit_test(benchmarks_per_size),
