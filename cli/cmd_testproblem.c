@@ -1,8 +1,8 @@
 /*
  * cmd_testproblem.c -- 'pmopt testproblem NAME --pop N --generations G
  * --seed S [--threads T] --out FRONT.csv [--checkpoint FILE] [--resume FILE]
- * [--init X.csv]': argv and printing around campaign_testproblem
- * (campaign/testproblem.h documents the run and the front file).
+ * [--init X.csv]': argv and printing around testproblem_run
+ * (nsga2/testproblem.h documents the run and the front file).
  * Ctrl-C stops after the current generation; the front so far is written
  * and the exit status is 1.  Bad input: one line on stderr, exit 2,
  * nothing written.
@@ -161,7 +161,7 @@ int pmopt_cmd_testproblem(int argc, char **argv)
     pmo_err_clear(&err);
     tp_interrupted = 0;
     void (*old_handler)(int) = signal(SIGINT, tp_on_sigint);
-    pmo_status st = campaign_testproblem(&rq, &tp_interrupted, &res, &err);
+    pmo_status st = testproblem_run(&rq, &tp_interrupted, &res, &err);
     signal(SIGINT, old_handler == SIG_ERR ? SIG_DFL : old_handler);
     if (st != PMO_OK) {
         int code = pmopt_cli_exit_of(st);

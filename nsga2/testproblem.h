@@ -49,7 +49,7 @@ typedef struct testproblem_result {
 
 /* Runs the problem of 'rq'; '*stop' (may be NULL) nonzero stops after the
  * current generation, and the front so far is written. */
-pmo_status campaign_testproblem(const testproblem_request *rq, const volatile sig_atomic_t *stop,
-                                testproblem_result *res, pmo_err *err);
+pmo_status testproblem_run(const testproblem_request *rq, const volatile sig_atomic_t *stop,
+                           testproblem_result *res, pmo_err *err);
 
 #endif /* PMOPT_TESTPROBLEM_H */

@@ -135,8 +135,8 @@ static pmo_status tp_write_front(pmo_atomic_file *af, const tp_row *rows, size_t
     return pmo_atomic_commit(af, err);
 }
 
-pmo_status campaign_testproblem(const testproblem_request *rq, const volatile sig_atomic_t *stop,
-                                testproblem_result *res, pmo_err *err)
+pmo_status testproblem_run(const testproblem_request *rq, const volatile sig_atomic_t *stop,
+                           testproblem_result *res, pmo_err *err)
 {
     memset(res, 0, sizeof *res);
     const nsga2_testproblem *tp = rq->tp;
