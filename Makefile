@@ -12,7 +12,13 @@ WARN    := -Wall -Wextra -Werror -pedantic -Wshadow -Wstrict-prototypes \
 # One include path per layer, so that an include against the direction of
 # the dependencies (cli -> campaign -> {baselines, nsga2, emulate, plant,
 # controller, codegen} -> common; emulate -> {plant, controller}) does not
-# compile; 'make layers' proves it.
+# compile; 'make layers' proves it.  campaign/ is split into rooms by kind,
+# each a layer of its own, bottom to top: config/ (the configuration and its
+# overrides) -> runfiles/ (the run directory's file formats) -> sim/ (the
+# closed loop, the campaign problem, the front's account) -> report/ (the
+# reports and plots, and the results they read) -> workflows/ (the
+# commands' work); a room sees the rooms below it.  A layer's variable is
+# INC_ and its folder with '/' as '_'.
 INC_common     := -Icommon
 INC_controller := -Icontroller
 INC_plant      := -Icommon -Iplant
@@ -20,16 +26,25 @@ INC_nsga2      := -Icommon -Insga2
 INC_codegen    := -Icommon -Icontroller -Icodegen
 INC_baselines  := -Icommon -Iplant -Ibaselines
 INC_emulate    := -Icommon -Icontroller -Iplant -Iemulate
-INC_campaign   := -Icommon -Icontroller -Iplant -Insga2 -Icodegen -Ibaselines -Iemulate \
-                  -Icampaign
+INC_campaign_below     := -Icommon -Icontroller -Iplant -Insga2 -Icodegen -Ibaselines -Iemulate
+INC_campaign_config    := $(INC_campaign_below) -Icampaign/config
+INC_campaign_runfiles  := $(INC_campaign_config) -Icampaign/runfiles
+INC_campaign_sim       := $(INC_campaign_runfiles) -Icampaign/sim
+INC_campaign_report    := $(INC_campaign_sim) -Icampaign/report
+INC_campaign_workflows := $(INC_campaign_report) -Icampaign/workflows
+# what a layer above campaign/ sees of it: every room
+INC_campaign   := $(INC_campaign_workflows)
 INC_cli        := $(INC_campaign) -Icli
 # mpi/ (pmopt-mpi only, 'make mpi'): the campaign's evaluations over MPI ranks
 INC_mpi        := $(INC_campaign) -Impi
-LAYERS         := common controller plant nsga2 codegen baselines emulate campaign cli mpi
+CAMPAIGN_ROOMS := config runfiles sim report workflows
+LAYERS         := common controller plant nsga2 codegen baselines emulate \
+                  $(addprefix campaign/,$(CAMPAIGN_ROOMS)) cli mpi
+layer_var = INC_$(subst /,_,$(1))
 # tests and benchmarks see every layer
 INCS    := $(INC_cli)
 LAYER_INC = $(INC_cli)
-$(foreach l,$(LAYERS),$(eval $(BUILD)/obj/$(l)/%.o: LAYER_INC = $(INC_$(l))))
+$(foreach l,$(LAYERS),$(eval $(BUILD)/obj/$(l)/%.o: LAYER_INC = $($(call layer_var,$(l)))))
 $(BUILD)/obj/tests/%.o: LAYER_INC = $(INC_cli) -Itests
 $(BUILD)/obj/bench/%.o: LAYER_INC = $(INC_cli) -Itests
 ALL_CFLAGS  = -std=c11 $(WARN) $(CFLAGS) -fopenmp $(LAYER_INC) -MMD -MP
@@ -52,7 +67,7 @@ NSGA2_SRC  := $(wildcard nsga2/*.c)
 CG_SRC     := $(wildcard codegen/*.c)
 BASE_SRC   := $(wildcard baselines/*.c)
 EMU_SRC    := $(wildcard emulate/*.c)
-CAMP_SRC   := $(wildcard campaign/*.c)
+CAMP_SRC   := $(wildcard $(addsuffix /*.c,$(addprefix campaign/,$(CAMPAIGN_ROOMS))))
 CLI_SRC    := $(filter-out cli/main.c cli/main_mpi.c,$(wildcard cli/*.c))
 TEST_SRC   := $(wildcard tests/unit/test_*.c tests/system/test_*.c)
 BENCH_SRC  := $(wildcard bench/bench_*.c)
@@ -205,9 +220,9 @@ cross: deps $(PMOPT)
 # compile), and the headers it may use are.  Layers are listed bottom-up; a
 # layer may use the ones its INC_ names.
 layer_check = hdr=$$(ls $(2)/*.h 2>/dev/null | head -n 1); if [ -n "$$hdr" ]; then \
-  want=$(if $(filter -I$(2),$(INC_$(1))),ok,fail); \
+  want=$(if $(filter -I$(2),$($(call layer_var,$(1)))),ok,fail); \
   if printf '\#include "%s"\n' $$(basename $$hdr) | \
-     $(CC) -std=c11 -fsyntax-only $(INC_$(1)) -x c - >/dev/null 2>&1; then got=ok; else got=fail; fi; \
+     $(CC) -std=c11 -fsyntax-only $($(call layer_var,$(1))) -x c - >/dev/null 2>&1; then got=ok; else got=fail; fi; \
   if [ $$want != $$got ]; then echo "layers: $(1) including $$hdr: $$got (expected $$want)"; fail=1; fi; \
   fi;
 layers: deps

@@ -1,6 +1,6 @@
 /*
  * baseline_cli.h -- the command line that 'pmopt dp' and 'pmopt ecms'
- * share: their common options into a benchmark_inputs (campaign/benchmark.h),
+ * share: their common options into a benchmark_inputs (campaign/workflows/benchmark.h),
  * and what both print after a run.  Only cli/ uses this; it prints.
  *
  * Common options: --objective fuel|h2|j_fc (default: the config's [objective]

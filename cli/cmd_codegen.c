@@ -2,8 +2,9 @@
  * cmd_codegen.c -- 'pmopt codegen PARAMS.ini --out NAME.h [--symbol PREFIX]
  * [--real double|float] [--a2l FILE.a2l --elf FIRMWARE.elf]': reads a
  * controller parameter file, or a multi-set file, and writes it as a C99
- * header and/or an A2L description (campaign/codegen_run.h does the work).  Bad input: one line on
- * stderr, exit status 2, no file written; a write that fails: exit 1.
+ * header and/or an A2L description (campaign/workflows/codegen_run.h does
+ * the work).  Bad input: one line on stderr, exit status 2, no file
+ * written; a write that fails: exit 1.
  */
 #include <stdio.h>
 #include <stdlib.h>

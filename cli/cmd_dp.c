@@ -1,6 +1,6 @@
 /*
  * cmd_dp.c -- 'pmopt dp CONFIG --out DIR [options]': argv into a
- * benchmark_dp_request, campaign_dp (campaign/benchmark.h: the DP optimum,
+ * benchmark_dp_request, campaign_dp (campaign/workflows/benchmark.h: the DP optimum,
  * its replays, the grid convergence study and the files of DIR), the
  * report's key=value lines on stdout, the status as the exit code.
  */

@@ -1,6 +1,6 @@
 /*
  * cmd_ecms.c -- 'pmopt ecms CONFIG --out DIR [options]': argv into a
- * benchmark_ecms_request, campaign_ecms (campaign/benchmark.h: the factor
+ * benchmark_ecms_request, campaign_ecms (campaign/workflows/benchmark.h: the factor
  * shot until the fast plant's run ends at the target, the same controller on
  * the dynamic plant, the files of DIR), the report's key=value lines on
  * stdout, the status as the exit code.

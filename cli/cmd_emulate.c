@@ -1,7 +1,7 @@
 /*
  * cmd_emulate.c -- 'pmopt emulate CONFIG [--params FILE] [--rig RIG.ini]
  * [--speed X] [--duration S] --out DIR': argv into an emulation_request,
- * campaign_emulate (campaign/emulation.h: the controller and the fast plant
+ * campaign_emulate (campaign/workflows/emulation.h: the controller and the fast plant
  * in real time against programmable sources and sinks, the offline
  * reference, DIR/emulation.csv, summary.txt, emulation.log and the plots),
  * the log lines on stderr (unless --quiet), the summary's key=value lines on

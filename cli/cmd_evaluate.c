@@ -2,7 +2,7 @@
  * cmd_evaluate.c -- 'pmopt evaluate CONFIG --params FILE [--params FILE]...
  * --cycles CYCLE.csv... --out DIR [options]': each controller (a parameter
  * file or a multi-set file) and the DP optimum per drive cycle, charge-
- * corrected (campaign/evaluate.h).  Parses argv, prints key=value lines,
+ * corrected (campaign/workflows/evaluate.h).  Parses argv, prints key=value lines,
  * maps the status to the exit code.
  */
 #include <math.h>

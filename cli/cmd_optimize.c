@@ -1,7 +1,7 @@
 /*
  * cmd_optimize.c -- 'pmopt optimize CONFIG --out RUN ...': argv, signals,
  * progress and the key=value summary around campaign_optimize
- * (campaign/optimize.h, which documents the run directory).
+ * (campaign/workflows/optimize.h, which documents the run directory).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>

@@ -1,6 +1,6 @@
 /*
  * cmd_patterns.c -- 'pmopt patterns CYCLE.csv... --out DIR [options]': the
- * drive-pattern classes of the training cycles (campaign/patterns.h):
+ * drive-pattern classes of the training cycles (campaign/workflows/patterns.h):
  * windows, online-computable features, seeded k-means, centroids, per-class
  * training segments and the multi-set file.  Parses argv, prints the
  * summary as key=value lines, maps the status to the exit code.

@@ -1,6 +1,6 @@
 /*
  * cmd_study.c -- 'pmopt study priority RUN [--out DIR]': argv and printing
- * around campaign_study_priority (campaign/study.h documents the cases and
+ * around campaign_study_priority (campaign/workflows/study.h documents the cases and
  * the files).
  */
 #include <math.h>

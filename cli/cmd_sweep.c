@@ -1,7 +1,7 @@
 /*
  * cmd_sweep.c -- 'pmopt sweep CONFIG --sc-parallel LIST [--n-fc LIST] --out
  * DIR ...': argv, signals and printing around campaign_sweep
- * (campaign/sweep.h documents the study and its files).
+ * (campaign/workflows/sweep.h documents the study and its files).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>

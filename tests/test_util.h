@@ -240,8 +240,10 @@ static inline int link_harness(const char *args, const char *exe)
 {
     const char *cflags = getenv("PMOPT_CFLAGS");
     return sh("cc -std=c11 %s -fopenmp -I. -Icommon -Iplant -Icontroller -Insga2 -Icodegen "
-              "-Ibaselines -Icampaign %s %s/libpmopt.a -lsundials_cvode -lsundials_nvecserial "
-              "-lsundials_sunmatrixdense -lsundials_sunlinsoldense -linih -lm -o '%s'",
+              "-Ibaselines -Icampaign/config -Icampaign/runfiles -Icampaign/sim "
+              "-Icampaign/report -Icampaign/workflows %s %s/libpmopt.a -lsundials_cvode "
+              "-lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense -linih "
+              "-lm -o '%s'",
               cflags != NULL ? cflags : "-O2", args, build_dir(), exe);
 }
 

@@ -11,12 +11,12 @@
 #
 # Targets (tests/fuzz/fuzz_<name>.c, seeds in tests/fuzz/corpus/<name>/):
 #   cfg     common/cfg.h      cfg_parse_string, a table with every key type
-#   config  campaign/config.h      pmopt_config_load (through a scratch file)
+#   config  campaign/config/config.h  pmopt_config_load (through a scratch file)
 #   cycle   plant/cycle.h     cycle_parse_csv
-#   params  campaign/params_io.h   pmopt_params_read + write/read round trip
-#   front   campaign/front_io.h    pmopt_front_parse
-#   pick    campaign/pick.h        --by parser + selection rules on a fuzzed front
-#   manifest campaign/manifest.h   run_manifest_parse + write/read round trip
+#   params  campaign/runfiles/params_io.h  pmopt_params_read + write/read round trip
+#   front   campaign/runfiles/front_io.h   pmopt_front_parse
+#   pick    campaign/runfiles/pick.h       --by parser + selection rules on a fuzzed front
+#   manifest campaign/runfiles/manifest.h  run_manifest_parse + write/read round trip
 #   rig     emulate/rig.h     emu_rig_load (the rig file, emulator and rig-sim modes)
 #   scpi    emulate/instrument.h  rig-sim's command interpreter on a byte stream
 #
@@ -48,8 +48,9 @@ FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=undefined \
 FUZZ_WARN    := $(filter-out -Werror,$(WARN))
 FUZZ_CFLAGS  := -g -O1 $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(FUZZ_WARN) $(INCS) -MMD -MP
 FUZZ_LIB_SRC := $(wildcard common/*.c plant/*.c controller/*.c) \
-                campaign/config.c campaign/design.c campaign/params_io.c campaign/front_io.c \
-                campaign/pick.c campaign/manifest.c \
+                campaign/config/config.c campaign/config/design.c \
+                campaign/runfiles/params_io.c campaign/runfiles/front_io.c \
+                campaign/runfiles/pick.c campaign/runfiles/manifest.c \
                 emulate/rig.c emulate/instrument.c emulate/scpi.c
 FUZZ_LIB_OBJ := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_LIB_SRC))
 FUZZ_LIB     := $(FUZZ_DIR)/libpmopt_fuzz.a

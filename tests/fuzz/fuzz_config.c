@@ -1,6 +1,6 @@
 /*
  * fuzz_config.c -- libFuzzer target for the whole-program configuration
- * (campaign/config.h, pmopt_config_load: every section table of the plant,
+ * (campaign/config/config.h, pmopt_config_load: every section table of the plant,
  * vehicle, cycle, solver and objective, then each module's validation).
  *
  * pmopt_config_load takes a path, so each input is written to a scratch

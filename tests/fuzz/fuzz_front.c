@@ -1,6 +1,6 @@
 /*
  * fuzz_front.c -- libFuzzer target for the campaign's front.csv reader
- * (campaign/front_io.h, pmopt_front_parse; the input is the file's bytes, length
+ * (campaign/runfiles/front_io.h, pmopt_front_parse; the input is the file's bytes, length
  * given).
  *
  * Properties:

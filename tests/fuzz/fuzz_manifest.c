@@ -1,6 +1,6 @@
 /*
  * fuzz_manifest.c -- libFuzzer target for a run's manifest.ini
- * (campaign/manifest.h, run_manifest_parse: its filter of the sections and
+ * (campaign/runfiles/manifest.h, run_manifest_parse: its filter of the sections and
  * [run] keys it does not know, then common/cfg).
  *
  * Properties, none of them a restatement of the reader's own checks:

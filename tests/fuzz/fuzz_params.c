@@ -1,6 +1,6 @@
 /*
  * fuzz_params.c -- libFuzzer target for the controller parameter file
- * reader (campaign/params_io.h, pmopt_params_read; the file format of
+ * reader (campaign/runfiles/params_io.h, pmopt_params_read; the file format of
  * 'simulate --params', 'pick' and 'codegen').
  *
  * pmopt_params_read takes a path, so each input is written to a scratch

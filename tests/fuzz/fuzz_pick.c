@@ -1,5 +1,5 @@
 /*
- * fuzz_pick.c -- libFuzzer target for choosing a Pareto point (campaign/pick.h):
+ * fuzz_pick.c -- libFuzzer target for choosing a Pareto point (campaign/runfiles/pick.h):
  * the --by expression parser and the selection rules on a fuzzed front.
  *
  * Input: the first line is the --by expression ("knee", "weights=...",

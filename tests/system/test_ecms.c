@@ -18,7 +18,7 @@
  *    target out of reach exits 1 naming it and writes nothing; a decision
  *    period that is not a multiple of the sample time exits 2 with one line
  *    and writes nothing.
- * The rule-based closed loop (campaign/sim.h) is used in one helper only.
+ * The rule-based closed loop (campaign/sim/sim.h) is used in one helper only.
  */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /*
- * test_benchmark.c -- campaign_dp and campaign_ecms (campaign/benchmark.h)
+ * test_benchmark.c -- campaign_dp and campaign_ecms (campaign/workflows/benchmark.h)
  * called as a library, on tests/data/cfg_small.ini (130 s cycle, 0.05 s).
  *
  * 1. Bad input comes back as PMO_ERR_PARSE / PMO_ERR_ARG with one line that

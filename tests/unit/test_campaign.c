@@ -1,6 +1,6 @@
 /*
  * test_campaign.c -- the campaign's variables, objectives and constraints
- * (campaign/campaign.h): default bounds, a row key against a field key,
+ * (campaign/sim/campaign.h): default bounds, a row key against a field key,
  * fixed variables, inverted bounds reported at their line, the graded
  * ordering constraint, objectives equal to a direct closed-loop run, the
  * third objective, the default bounds around the non-optimal set, the

@@ -1,6 +1,6 @@
 /*
  * test_charge_balance.c -- the SAE J1711-style charge balance
- * (campaign/charge_balance.h):
+ * (campaign/sim/charge_balance.h):
  *   - on synthetic points y = 4300 + 2.5 x the fit returns the intercept,
  *     slope and R^2 = 1 exactly; with noise +e / -e at each x the least
  *     squares line is unchanged and R^2 = 1 - n e^2 / SS_tot (closed form);

@@ -1,5 +1,5 @@
 /*
- * test_emulation.c -- campaign_emulate (campaign/emulation.h) called as a
+ * test_emulation.c -- campaign_emulate (campaign/workflows/emulation.h) called as a
  * library with the built-in loopback rig on tests/data/cfg_small.ini
  * (0.05 s samples) at --speed 100, without real-time privileges.
  *

@@ -1,5 +1,5 @@
 /*
- * test_pick.c -- choosing a Pareto point ('pmopt pick', campaign/pick.h).
+ * test_pick.c -- choosing a Pareto point ('pmopt pick', campaign/runfiles/pick.h).
  *
  * References are independent of the code: the knee of f2 = 1 - sqrt(f1) on
  * [0, 1] is where sqrt(f1) - f1 (proportional to the distance below the

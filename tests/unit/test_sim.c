@@ -1,5 +1,5 @@
 /*
- * test_sim.c -- the closed loop (campaign/sim.h) on the reference NEDC with the
+ * test_sim.c -- the closed loop (campaign/sim/sim.h) on the reference NEDC with the
  * non-optimal parameter set: energy balance of the fast fidelity (source
  * energy minus losses equals the load, computed independently), agreement of
  * the fast and dynamic fidelities (J_FC within 2 %, each dSoC within 0.5
