@@ -229,6 +229,11 @@ layers: deps
 	@fail=0; $(foreach l,$(LAYERS),$(foreach h,$(LAYERS),$(call layer_check,$(l),$(h)))) \
 	[ $$fail -eq 0 ] && echo "layers: each of the $(words $(LAYERS)) layers sees only its own and the layers below it"
 
+# 'make print-VAR' prints the variable VAR (tests/system/test_layers.c reads
+# LAYERS and each layer's include path this way).
+print-%:
+	@echo '$($*)'
+
 # The main job: a campaign on the paper's reference set-up (about two minutes
 # on two cores), its knee picked and generated as a C header, with the knee's
 # closed loop simulated for the plots.  RUN_DIR is started afresh each time.
