@@ -8,7 +8,7 @@
  * with the --set overrides recorded in RUN/manifest.ini (set_1 ...), then
  * the study's own --set overrides (one of the same key replaces the
  * recorded one), then the sizing 'overrides' recorded there (e.g.
- * sc_parallel=2 from a sweep; study_util.h).  The built-in non-optimal set
+ * sc_parallel=2 from a sweep; overrides.h).  The built-in non-optimal set
  * is simulated on the same plant, and its charge balance (charge_balance.h,
  * SAE J1711 style) gives the slope that converts every case's fuel to zero
  * stored-energy change.  DIR (default RUN/study_priority) gets:

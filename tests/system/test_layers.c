@@ -141,12 +141,15 @@ static void make_var(const char *var, char *buf, size_t cap)
     assert_true(buf[0] != '\0');
 }
 
-static size_t split_words(char *text, char *words[], size_t cap)
+/* The Makefile's LAYERS, bottom to top, into layers[] (pointing into
+ * text[2048]); their count. */
+static size_t layers_of(char text[2048], char *layers[MAX_LAYERS])
 {
+    make_var("LAYERS", text, 2048);
     size_t n = 0;
     for (char *w = strtok(text, " "); w != NULL; w = strtok(NULL, " ")) {
-        assert_true(n < cap);
-        words[n++] = w;
+        assert_true(n < MAX_LAYERS);
+        layers[n++] = w;
     }
     return n;
 }
@@ -219,9 +222,8 @@ static void rooms_see_only_below(void **state)
 {
     (void)state;
     char layers_text[2048];
-    make_var("LAYERS", layers_text, sizeof layers_text);
     char *layers[MAX_LAYERS];
-    size_t n_layers = split_words(layers_text, layers, MAX_LAYERS);
+    size_t n_layers = layers_of(layers_text, layers);
     const char *rooms[MAX_LAYERS];
     size_t n_rooms = 0;
     for (size_t i = 0; i < n_layers; ++i) {
@@ -303,9 +305,8 @@ static void include_graph_has_no_circle(void **state)
 {
     (void)state;
     char layers_text[2048];
-    make_var("LAYERS", layers_text, sizeof layers_text);
     char *layers[MAX_LAYERS];
-    size_t n_layers = split_words(layers_text, layers, MAX_LAYERS);
+    size_t n_layers = layers_of(layers_text, layers);
     /* every header's module, by its name (names are unique over the layers) */
     static char hname[MAX_NODES][MAX_NAME], hmod[MAX_NODES][MAX_NAME];
     size_t n_h = 0;
