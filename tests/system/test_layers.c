@@ -165,7 +165,7 @@ static size_t headers_of(const char *dir, char names[][MAX_NAME], size_t cap)
         size_t l = strlen(e->d_name);
         if (l > 2 && strcmp(e->d_name + l - 2, ".h") == 0) {
             assert_true(n < cap && l < MAX_NAME);
-            snprintf(names[n++], MAX_NAME, "%s", e->d_name);
+            snprintf(names[n++], MAX_NAME, "%.*s", MAX_NAME - 1, e->d_name);
         }
     }
     closedir(d);
