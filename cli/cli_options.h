@@ -112,35 +112,41 @@ typedef struct pmopt_cli_command {
 /* At most this many entries per command (the parser's bookkeeping). */
 #define PMOPT_CLI_MAX_OPTIONS 48
 
-/* Parses argv[1 .. argc-1] (argv[0] is the command's name) into 'args',
- * which the caller initialised with the defaults.  Returns 0, or 2 after
- * printing the one-line message above. */
-int pmopt_cli_parse(const pmopt_cli_command *cmd, int argc, char **argv, void *args);
-
-/* The whole command: a zeroed arguments struct, cmd->init, then the help
- * (exit status 0) when argv holds "--help" or "-h", else the parse and
- * cmd->run.  Returns the exit status (1 when memory runs out). */
-int pmopt_cli_run_command(const pmopt_cli_command *cmd, int argc, char **argv);
-
-/* The renderings of one command's table ('defaults' the arguments struct
- * after cmd->init, for the defaults shown; NULL shows none):
- *   help      'pmopt CMD --help': synopsis, text, arguments, options,
- *             filled to 79 columns;
- *   man       a man(7) page, section 1, without a date (the same bytes for
- *             the same program);
- *   markdown  one Markdown page.
- * Each returns false when a write to 'fp' failed. */
-bool pmopt_cli_help(FILE *fp, const pmopt_cli_command *cmd, const void *defaults);
-bool pmopt_cli_man(FILE *fp, const pmopt_cli_command *cmd, const void *defaults);
-bool pmopt_cli_markdown(FILE *fp, const pmopt_cli_command *cmd, const void *defaults);
-
-/* The same three for the whole program: 'pmopt --help' and the pmopt(1) page
- * (the commands' names and summaries, the exit statuses). */
-bool pmopt_cli_program_help(FILE *fp, const pmopt_cli_command *const *cmds, size_t n);
-bool pmopt_cli_program_man(FILE *fp, const pmopt_cli_command *const *cmds, size_t n);
-bool pmopt_cli_program_markdown(FILE *fp, const pmopt_cli_command *const *cmds, size_t n);
-
 /* The entry of 'cmd' called 'name' ("--out", "CONFIG"), NULL when none. */
 const pmopt_cli_option *pmopt_cli_find(const pmopt_cli_command *cmd, const char *name);
+
+/* ---- reading an entry (cli_options.c): what the parser (cli_parse.c) and
+ * the renderings (cli_doc.c) both see ---- */
+
+/* An entry as the parser and the help see it: its own range and help, or
+ * those of the configuration key it refers to. */
+typedef struct pmopt_cli_option_view {
+    uint64_t min, max;   /* SIZE, INT */
+    double lo, hi;       /* DOUBLE, RANGE */
+    size_t count_max;    /* REPEAT, LIST: at most this many values */
+    const char *help;    /* never NULL */
+} pmopt_cli_option_view;
+
+void pmopt_cli_view(const pmopt_cli_option *o, pmopt_cli_option_view *v);
+
+/* true for an option ("--name"), false for a positional argument. */
+bool pmopt_cli_is_option(const pmopt_cli_option *o);
+
+/* true for a word of argv that is an option: '-' and more ("-" alone is a
+ * positional word). */
+bool pmopt_cli_word_is_option(const char *word);
+
+/* ENUM: the number of choices, the i-th one, and "a, b or c". */
+size_t pmopt_cli_choice_count(const pmopt_cli_option *o);
+const char *pmopt_cli_choice(const pmopt_cli_option *o, size_t i);
+void pmopt_cli_choice_text(const pmopt_cli_option *o, char *buf, size_t cap);
+
+/* The value's name of 'o' for messages and the help: 'arg', or for an
+ * ENUM without one its choices "a|b|c"; "" for a flag. */
+void pmopt_cli_arg_text(const pmopt_cli_option *o, char *buf, size_t cap);
+
+/* What an extra positional word goes beyond: "more than one CONFIG",
+ * "more than STUDY RUN", "expected no argument". */
+void pmopt_cli_positional_names(const pmopt_cli_command *cmd, char *buf, size_t cap);
 
 #endif /* PMOPT_CLI_OPTIONS_H */

@@ -12,7 +12,6 @@
 #include <string.h>
 
 #include "cfg.h"
-#include "cmds.h"
 
 /* Writes text[0, n) with control and non-ASCII bytes escaped (\n, \t,
  * \xHH): a name that holds a newline cannot split the one-line message. */

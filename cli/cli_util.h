@@ -13,6 +13,11 @@
 
 #include "pmo_status.h"
 
+/* Exit statuses shared by every subcommand. */
+#define PMOPT_EXIT_OK 0
+#define PMOPT_EXIT_FAIL 1
+#define PMOPT_EXIT_INPUT 2
+
 /* A macro's value as a string literal, for help texts in static tables
  * ("at most " PMOPT_CLI_STR(SWEEP_MAX_LIST)). */
 #define PMOPT_CLI_STR(x) PMOPT_CLI_STR_(x)

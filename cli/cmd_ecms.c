@@ -1,6 +1,6 @@
 /*
  * cmd_ecms.c -- 'pmopt ecms CONFIG --out DIR [options]': the option table of
- * campaign_ecms (campaign/benchmark.h: the factor shot until the fast
+ * campaign_ecms (campaign/workflows/benchmark.h: the factor shot until the fast
  * plant's run ends at the target, the same controller on the dynamic plant,
  * the files of DIR), run by the driver 'dp' and 'ecms' share
  * (baseline_cli.h).

@@ -1,6 +1,6 @@
 /*
  * cmd_optimize.c -- 'pmopt optimize CONFIG --out RUN ...': the option table
- * of campaign_optimize (campaign/optimize.h, which documents the run
+ * of campaign_optimize (campaign/workflows/optimize.h, which documents the run
  * directory), the campaign's signals, progress and key=value summary
  * (cli_campaign.h).
  */

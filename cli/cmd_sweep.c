@@ -1,7 +1,7 @@
 /*
  * cmd_sweep.c -- 'pmopt sweep CONFIG --sc-parallel LIST [--n-fc LIST] --out
  * DIR ...': the option table, signals and printing around campaign_sweep
- * (campaign/sweep.h documents the study and its files).
+ * (campaign/workflows/sweep.h documents the study and its files).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,7 +34,7 @@ static const pmopt_cli_option sweep_table[] = {
     {.name = "--sc-parallel", .arg = "LIST", .type = PMOPT_OPT_STRING,
      .flags = PMOPT_OPT_REQUIRED, .offset = offsetof(sweep_args, sc),
      .help = "supercap strings in parallel, e.g. 1,2,4,8 (at most " PMOPT_CLI_STR(SWEEP_MAX_LIST)
-             " distinct values in 1 .. " PMOPT_CLI_STR(STUDY_MAX_UNITS) ")"},
+             " distinct values in 1 .. " PMOPT_CLI_STR(OVERRIDES_MAX_UNITS) ")"},
     {.name = "--n-fc", .arg = "LIST", .type = PMOPT_OPT_STRING, .offset = offsetof(sweep_args, fc),
      .help = "fuel-cell modules, a list as --sc-parallel's (the fuel-cell converter's rating "
              "scales with it)"},

@@ -29,7 +29,8 @@
 #include <unistd.h>
 
 #include "cli_options.h"
-#include "cli_options_internal.h"
+#include "cli_doc.h"
+#include "cli_parse.h"
 #include "cmds.h"
 #include "config.h"
 #include "test_util.h"
