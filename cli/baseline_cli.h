@@ -1,7 +1,7 @@
 /*
  * baseline_cli.h -- what 'pmopt dp' and 'pmopt ecms' share on the command
  * line: the entries of their option tables that fill a benchmark_inputs
- * (campaign/benchmark.h) and a bl_controls, and the one driver that runs
+ * (campaign/workflows/benchmark.h) and a bl_controls, and the one driver that runs
  * either optimiser and prints its outcome.  Only cli/ uses this; it prints.
  */
 #ifndef PMOPT_BASELINE_CLI_H

@@ -13,7 +13,6 @@
 
 #include "cfg.h"
 #include "cli_common.h"
-#include "cmds.h"
 
 /* Writes text[0, n) with control and non-ASCII bytes escaped (\n, \t,
  * \xHH): a name that holds a newline cannot split the one-line message. */

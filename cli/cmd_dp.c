@@ -1,6 +1,6 @@
 /*
  * cmd_dp.c -- 'pmopt dp CONFIG --out DIR [options]': the option table of
- * campaign_dp (campaign/benchmark.h: the DP optimum, its replays, the grid
+ * campaign_dp (campaign/workflows/benchmark.h: the DP optimum, its replays, the grid
  * convergence study and the files of DIR), run by the driver 'dp' and
  * 'ecms' share (baseline_cli.h).
  */

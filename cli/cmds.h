@@ -11,12 +11,9 @@
 #include <stddef.h>
 
 #include "cli_options.h"
+#include "cli_util.h"
 #include "pmo_version.h"
 
-/* Exit statuses shared by every subcommand. */
-#define PMOPT_EXIT_OK 0
-#define PMOPT_EXIT_FAIL 1
-#define PMOPT_EXIT_INPUT 2
 
 extern const pmopt_cli_command pmopt_cmd_demand;
 extern const pmopt_cli_command pmopt_cmd_verify;
@@ -46,5 +43,10 @@ const pmopt_cli_command *pmopt_cli_command_find(const char *name);
  * 'pmopt --version' included).  pmopt's main is this (cli/main.c);
  * pmopt-mpi's (cli/main_mpi.c) calls it on rank 0. */
 int pmopt_cli_main(int argc, char **argv);
+
+/* One command (commands.c): a zeroed arguments struct, cmd->init, then the help
+ * (exit status 0) when argv holds "--help" or "-h", else the parse and
+ * cmd->run.  Returns the exit status (1 when memory runs out). */
+int pmopt_cli_run_command(const pmopt_cli_command *cmd, int argc, char **argv);
 
 #endif /* PMOPT_CMDS_H */

@@ -9,7 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_options.h"
+#include "cli_doc.h"
+#include "cli_parse.h"
 #include "cli_util.h"
 #include "cmds.h"
 
@@ -123,4 +124,37 @@ int pmopt_cli_main(int argc, char **argv)
         return PMOPT_EXIT_INPUT;
     }
     return pmopt_cli_run_command(cmd, argc - 1, argv + 1);
+}
+
+static bool wants_help(int argc, char **argv)
+{
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+int pmopt_cli_run_command(const pmopt_cli_command *cmd, int argc, char **argv)
+{
+    void *args = calloc(1, cmd->args_size);
+    if (args == NULL) {
+        fprintf(stderr, "pmopt %s: out of memory\n", cmd->name);
+        return PMOPT_EXIT_FAIL;
+    }
+    if (cmd->init != NULL) {
+        cmd->init(args);
+    }
+    int rc;
+    if (wants_help(argc, argv)) {
+        rc = pmopt_cli_help(stdout, cmd, args) ? PMOPT_EXIT_OK : PMOPT_EXIT_FAIL;
+    } else {
+        rc = pmopt_cli_parse(cmd, argc, argv, args);
+        if (rc == PMOPT_EXIT_OK) {
+            rc = cmd->run(args);
+        }
+    }
+    free(args);
+    return rc;
 }
