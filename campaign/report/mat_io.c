@@ -154,6 +154,24 @@ static void mat_name(const char *s, size_t len, char *out)
     out[n] = '\0';
 }
 
+/* A cell array (n x 1) of strings. */
+static matvar_t *mat_strings(const char *name, char *const *s, size_t n)
+{
+    size_t dims[2] = {n, 1};
+    matvar_t *mv = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
+    for (size_t k = 0; mv != NULL && k < n; ++k) {
+        size_t sd[2] = {1, strlen(s[k])};
+        matvar_t *e = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, sd, s[k], 0);
+        if (e == NULL) {
+            Mat_VarFree(mv);
+            mv = NULL;
+        } else {
+            Mat_VarFree(Mat_VarSetCell(mv, (int)k, e)); /* returns the cell it replaced */
+        }
+    }
+    return mv;
+}
+
 /* Column c's values as a matvar named 'name' (a double vector or a cell of strings). */
 static matvar_t *mat_column(const mat_table *t, size_t c, const char *name)
 {
@@ -173,36 +191,15 @@ static matvar_t *mat_column(const mat_table *t, size_t c, const char *name)
         return mv;
     }
     free(v);
-    mv = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
-    for (size_t r = 0; mv != NULL && r < t->n_rows; ++r) {
-        char *s = t->cell[(r + 1) * t->n_cols + c];
-        size_t sd[2] = {1, strlen(s)};
-        matvar_t *e = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, sd, s, 0);
-        if (e == NULL) {
-            Mat_VarFree(mv);
-            mv = NULL;
-        } else {
-            Mat_VarFree(Mat_VarSetCell(mv, (int)r, e)); /* returns the cell it replaced */
-        }
+    char **texts = malloc((t->n_rows > 0 ? t->n_rows : 1) * sizeof *texts);
+    if (texts == NULL) {
+        return NULL;
     }
-    return mv;
-}
-
-/* A cell array (n x 1) of strings. */
-static matvar_t *mat_strings(const char *name, char *const *s, size_t n)
-{
-    size_t dims[2] = {n, 1};
-    matvar_t *mv = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
-    for (size_t k = 0; mv != NULL && k < n; ++k) {
-        size_t sd[2] = {1, strlen(s[k])};
-        matvar_t *e = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, sd, s[k], 0);
-        if (e == NULL) {
-            Mat_VarFree(mv);
-            mv = NULL;
-        } else {
-            Mat_VarFree(Mat_VarSetCell(mv, (int)k, e)); /* returns the cell it replaced */
-        }
+    for (size_t r = 0; r < t->n_rows; ++r) {
+        texts[r] = t->cell[(r + 1) * t->n_cols + c];
     }
+    mv = mat_strings(name, texts, t->n_rows);
+    free(texts);
     return mv;
 }
 
